@@ -17,7 +17,7 @@ import time
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from sccli import sc
+from sccli.core import sc
 from sccli.spec import load_scenario
 
 

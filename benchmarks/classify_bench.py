@@ -1,6 +1,6 @@
 """Speed of ``scp classify`` (issue 4 targets, development machine).
 
-* compute time of :func:`sccli.classify.classify` on ``five_bar_paper`` (median of 5 after one
+* compute time of :func:`sccli.curve.classify.classify` on ``five_bar_paper`` (median of 5 after one
   warm-up run; target <= 0.1 s) and on ``hexa_paper`` when that scenario is built in
   (target <= 0.5 s);
 * end-to-end wall time of ``scp classify five_bar_paper`` in a fresh process (median of 5;
@@ -26,7 +26,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from classify_baseline import baseline, extension_s  # noqa: E402
 from timing import median_seconds as median_time  # noqa: E402
 
-from sccli.classify import classify  # noqa: E402
+from sccli.curve.classify import classify  # noqa: E402
 from sccli.spec import known_scenarios, load_scenario  # noqa: E402
 
 

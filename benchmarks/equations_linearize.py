@@ -10,8 +10,8 @@ from __future__ import annotations
 import numpy as np
 from timing import median_seconds as median_time  # noqa: E402
 
-from sccli import sc
-from sccli.paths import line_from_angle
+from sccli.core import sc
+from sccli.core.paths import line_from_angle
 from sccli.spec import Field, build_mechanism
 
 SPEC = {

@@ -12,8 +12,8 @@ from __future__ import annotations
 import numpy as np
 from timing import median_seconds  # noqa: E402
 
-from sccli import sc
-from sccli.paths import Line
+from sccli.core import sc
+from sccli.core.paths import Line
 from sccli.spec import build_mechanism, known_mechanisms
 from sccli.spec.fields import Field
 

@@ -13,14 +13,14 @@ from pathlib import Path
 
 from timing import median_seconds  # noqa: E402
 
-from sccli import workspace
+from sccli.core import workspace
+from sccli.motion.track import track
 from sccli.report.animate import animate
 from sccli.report.figures_track import plot_track
 from sccli.report.map_plot import plot_map
 from sccli.spec import load_scenario
 from sccli.spec.run import run_settings
 from sccli.spec.scenario import tolerances
-from sccli.track import track
 
 
 def main(name="five_bar_paper"):

@@ -1,4 +1,4 @@
-"""Straightforward SC tracking loop (numpy.linalg.pinv at every RK4 stage) vs ``sccli.track``.
+"""Straightforward SC tracking loop (numpy.linalg.pinv at every RK4 stage) vs sccli.motion.track.
 
 Usage: ``python benchmarks/track_baseline.py [SCENARIO] [DURATION]``; prints the medians of 5
 runs and the speed-up. Issue 5 asks for at least 10x.
@@ -11,10 +11,10 @@ import sys
 import numpy as np
 from timing import median_time  # noqa: E402
 
-from sccli import sc
+from sccli.core import sc
+from sccli.motion.track import track
 from sccli.spec import load_scenario
 from sccli.spec.run import run_settings
-from sccli.track import track
 
 
 def naive_track(mechanism, path, q0, run):
@@ -49,7 +49,7 @@ def main(name="five_bar_paper", duration=None):
     slow, naive = median_time(lambda: naive_track(s.mechanism, s.path, s.q0, run))
     diff = np.abs(naive - result.q).max()
     print(f"{name}: {run.duration:g} s at {run.rate:g} Hz RK4, median of 5")
-    print(f"  sccli.track (whole call: integration, recording, events): {fast:.3f} s")
+    print(f"  sccli.motion.track (whole call: integration, recording, events): {fast:.3f} s")
     print(f"  naive pinv loop (integration only):                       {slow:.3f} s")
     print(f"  speed-up: {slow / fast:.1f}x;  max |q_naive - q_sccli| = {diff:.2e}")
 

@@ -1,7 +1,7 @@
 """``scp track five_bar_paper``'s computation: 14 s at 1 kHz RK4; target <= 0.5 s (issue 5).
 
 Usage: ``python benchmarks/track_five_bar.py [SCENARIO]``; prints the median of 5 runs of
-:func:`sccli.track.track` and of its integration alone.
+:func:`sccli.motion.track.track` and of its integration alone.
 """
 
 from __future__ import annotations
@@ -10,12 +10,12 @@ import sys
 
 from timing import median_seconds  # noqa: E402
 
-from sccli.controller import sc_field
-from sccli.integrate import rk4
-from sccli.kernels import point_kernel
+from sccli.motion.controller import sc_field
+from sccli.motion.integrate import rk4
+from sccli.motion.kernels import point_kernel
+from sccli.motion.track import track
 from sccli.spec import load_scenario
 from sccli.spec.run import run_settings
-from sccli.track import track
 
 
 def main(name="five_bar_paper"):

@@ -11,12 +11,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sccli.classify import Settings, classify
+from sccli.curve.classify import Settings, classify
+from sccli.motion.track import track
 from sccli.spec import load_scenario
 from sccli.spec.classify import classify_settings
 from sccli.spec.run import run_settings
 from sccli.spec.scenario import tolerances
-from sccli.track import track
 
 
 @dataclass

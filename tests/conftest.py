@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from sccli.core.paths import line_from_angle
 from sccli.mechanisms import Mechanism, PlanarRotaryRod, PointPlatform
-from sccli.paths import line_from_angle
 
 A, L, M = 1.0, 1.0, 1.12  # paper section 6.1: a_i = l_i = 1 m, m_i = 1.12 m
 

@@ -1,4 +1,4 @@
-"""`sccli.classify`: events along the path-induced curve against independent geometry.
+"""`sccli.curve.classify`: events along the path-induced curve against independent geometry.
 
 Truth is computed here from the five-bar's geometry alone: a chain is fully extended where
 ``|p(s) - B_i| = l + m`` (a quadratic in ``s`` for a line), folded where ``|p - B_i| = |m - l|``,
@@ -13,10 +13,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from sccli import sc
-from sccli.classify import SCHEMA, Settings, classify
+from sccli.core import sc
+from sccli.core.paths import Line
+from sccli.curve.classify import SCHEMA, Settings, classify
 from sccli.mechanisms import Mechanism, PlanarRotaryRod, PointPlatform
-from sccli.paths import Line
 from sccli.spec import load_scenario
 
 BASES = np.array([[1.0, 0.0], [-1.0, 0.0]])
@@ -321,7 +321,7 @@ def test_full_j_theta_gives_the_same_singularities(paper):
 
 def test_events_do_not_depend_on_the_step_controls(monkeypatch):
     """Random lines and mechanisms: default steps and very small steps agree."""
-    import sccli.trace as trace
+    import sccli.curve.trace as trace
 
     rng = np.random.default_rng(3)
     cases = 0

@@ -11,7 +11,7 @@ import pytest
 import yaml
 from typer.testing import CliRunner
 
-import sccli.classify as classify_module
+import sccli.curve.classify as classify_module
 from sccli.cli import app
 
 runner = CliRunner()

@@ -60,8 +60,8 @@ def test_duplicate_yaml_keys_are_refused_with_their_line(tmp_path):
 def test_an_unusable_output_folder_is_refused_before_computing(tmp_path, command, monkeypatch):
     blocker = tmp_path / "a_file"
     blocker.write_text("keep me")
-    monkeypatch.setattr("sccli.track.track", _must_not_run)
-    monkeypatch.setattr("sccli.classify.classify", _must_not_run)
+    monkeypatch.setattr("sccli.motion.track.track", _must_not_run)
+    monkeypatch.setattr("sccli.curve.classify.classify", _must_not_run)
     r = run(*command, blocker)
     assert r.exit_code == 2 and "exists and is not a folder" in r.stderr
     assert blocker.read_text() == "keep me"

@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from sccli.baselines import Limits, TimeLaw
-from sccli.compare import compare
-from sccli.profiles import smoothstep5
+from sccli.motion.baselines import Limits, TimeLaw
+from sccli.motion.compare import compare
+from sccli.motion.profiles import smoothstep5
 from sccli.spec import load_scenario
 from sccli.spec.run import run_settings
 

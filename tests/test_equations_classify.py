@@ -7,10 +7,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from sccli.classify import classify
+from sccli.curve.classify import classify
+from sccli.motion.track import track
 from sccli.spec import load_scenario
 from sccli.spec.run import run_settings
-from sccli.track import track
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 

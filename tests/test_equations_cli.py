@@ -12,8 +12,8 @@ import pytest
 import yaml
 from typer.testing import CliRunner
 
-from sccli import sc
 from sccli.cli import app
+from sccli.core import sc
 from sccli.spec import Field, SpecError, build_mechanism, load_scenario
 
 ROOT = Path(__file__).resolve().parent.parent

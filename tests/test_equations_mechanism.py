@@ -5,9 +5,9 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from sccli import sc
+from sccli.core import sc
+from sccli.core.paths import line_from_angle
 from sccli.mechanisms.equations import newton_theta
-from sccli.paths import line_from_angle
 from sccli.spec import Field, build_mechanism
 
 A = np.array([[2.0, 1.0], [1.0, 1.0]])  # u = A theta, det A = 1

@@ -18,7 +18,7 @@ from family_support import (
     random_poses,
 )
 
-from sccli import sc
+from sccli.core import sc
 
 REL = 1e-7
 

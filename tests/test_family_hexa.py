@@ -9,7 +9,7 @@ import numpy as np
 from scipy.optimize import brentq
 from scipy.spatial.transform import Rotation
 
-from sccli import sc
+from sccli.core import sc
 from sccli.spec import load_scenario
 
 # DESIGN section 4, typed in here; chain numbering as documented in mechanisms.yaml.

@@ -12,9 +12,9 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from sccli import workspace
-from sccli.classify import Settings, classify
 from sccli.cli import app
+from sccli.core import workspace
+from sccli.curve.classify import Settings, classify
 from sccli.report.figures_classify import (
     events_for_map,
     plot_classify,

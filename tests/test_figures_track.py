@@ -15,11 +15,11 @@ import pytest
 from typer.testing import CliRunner
 
 from sccli.cli import app
+from sccli.motion.track import track
 from sccli.report import figures_track as ft
 from sccli.spec import load_scenario
 from sccli.spec.run import run_settings
 from sccli.spec.scenario import tolerances
-from sccli.track import track
 
 FAST = {"five_bar_paper": ["run.rate=200"], "hexa_paper": ["run.rate=200", "run.duration=4"]}
 

@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from sccli import sc
+from sccli.core import sc
+from sccli.core.paths import line_from_angle
 from sccli.mechanisms import Unreachable
-from sccli.paths import line_from_angle
 from tests.conftest import A, L, M, five_bar
 
 RNG = np.random.default_rng(20261213)

@@ -5,11 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from sccli import sc
-from sccli.classify import classify
+from sccli.core import sc
+from sccli.curve.classify import classify
+from sccli.motion.track import track
 from sccli.spec import load_scenario
 from sccli.spec.run import run_settings
-from sccli.track import track
 
 
 @pytest.fixture(scope="module")

@@ -12,10 +12,10 @@ import pytest
 
 PACKAGE = Path(__file__).resolve().parent.parent / "sccli"
 UPPER = ("sccli.cli", "sccli.report", "sccli.spec")
+MATH_LAYERS = ("core", "mechanisms", "curve", "motion")
 MATH = sorted(
-    p for p in [*PACKAGE.glob("*.py"), *(PACKAGE / "mechanisms").glob("*.py")]
-    if p.name not in ("__init__.py", "__main__.py")
-)  # fmt: skip
+    p for layer in MATH_LAYERS for p in (PACKAGE / layer).glob("*.py") if p.name != "__init__.py"
+)
 
 
 def imported(path: Path) -> set[str]:
@@ -26,6 +26,10 @@ def imported(path: Path) -> set[str]:
         elif isinstance(node, ast.ImportFrom) and node.module:
             names.add(node.module)
     return names
+
+
+def test_package_root_holds_only_the_entry_points():
+    assert sorted(p.name for p in PACKAGE.glob("*.py")) == ["__init__.py", "__main__.py"]
 
 
 @pytest.mark.parametrize("path", MATH, ids=lambda p: p.relative_to(PACKAGE).as_posix())

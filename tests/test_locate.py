@@ -8,7 +8,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from sccli import locate, sc
+from sccli.core import locate, sc
 
 NEAR = 0.1
 

@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from sccli import workspace
 from sccli.cli import app
+from sccli.core import workspace
 from sccli.report.map_plot import plot_map, zero_contour
 
 BASES = np.array([[1.0, 0.0], [-1.0, 0.0]])
@@ -118,7 +118,7 @@ def test_paper_line_meets_the_locus_where_a_chain_extends(wmap):
 
 
 def test_map_figure_file_size_and_marked_events(tmp_path, wmap):
-    from sccli.paths import line_from_angle
+    from sccli.core.paths import line_from_angle
 
     mech, m = wmap
     path = line_from_angle([0.0, -1.5], 3 * np.pi / 4)
@@ -138,7 +138,7 @@ def test_map_figure_file_size_and_marked_events(tmp_path, wmap):
 
 
 def test_path_polyline_is_clipped_to_the_box():
-    from sccli.paths import line_from_angle
+    from sccli.core.paths import line_from_angle
 
     path = line_from_angle([0.0, -1.5], 3 * np.pi / 4)
     s, xy = workspace.path_polyline(path, (-2, 2, -2, 2))

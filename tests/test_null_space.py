@@ -7,7 +7,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
-from sccli.sc import null_space, null_space_diagonal
+from sccli.core.sc import null_space, null_space_diagonal
 
 finite = st.floats(-10, 10, allow_nan=False, allow_infinity=False)
 

@@ -9,7 +9,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
-from sccli import paths, rotations
+from sccli.core import paths, rotations
 
 
 def _vee(W):

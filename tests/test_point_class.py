@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from sccli import sc
-from sccli.paths import Line, line_from_angle
+from sccli.core import sc
+from sccli.core.paths import Line, line_from_angle
 from tests.conftest import L, M, five_bar
 
 

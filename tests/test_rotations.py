@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from sccli import rotations
+from sccli.core import rotations
 
 
 def test_matrix_matches_scipy_including_tiny_angles():

@@ -6,11 +6,11 @@ import numpy as np
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from sccli import sc
-from sccli.controller import min_norm, min_norm_diagonal, sc_rate, sc_rate_diagonal
-from sccli.kernels import generic_kernel, point_kernel
-from sccli.paths import line_from_angle
-from sccli.profiles import Constant, Quintic, smoothstep5
+from sccli.core import sc
+from sccli.core.paths import line_from_angle
+from sccli.motion.controller import min_norm, min_norm_diagonal, sc_rate, sc_rate_diagonal
+from sccli.motion.kernels import generic_kernel, point_kernel
+from sccli.motion.profiles import Constant, Quintic, smoothstep5
 from sccli.spec import build_mechanism
 from sccli.spec.fields import Field
 

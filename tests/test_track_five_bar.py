@@ -7,10 +7,10 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from sccli import sc
+from sccli.core import sc
+from sccli.motion.track import track
 from sccli.spec import load_scenario
 from sccli.spec.run import run_settings
-from sccli.track import track
 
 A, L, M = 1.0, 1.0, 1.12
 U = np.array([np.cos(3 * np.pi / 4), np.sin(3 * np.pi / 4)])

@@ -7,9 +7,9 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from sccli.mechanisms import Mechanism
+from sccli.motion.track import track
 from sccli.spec import load_scenario
 from sccli.spec.run import run_settings
-from sccli.track import track
 
 
 @dataclass(frozen=True)

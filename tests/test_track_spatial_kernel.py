@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from sccli import sc
-from sccli.kernels import point_kernel
+from sccli.core import sc
+from sccli.motion.kernels import point_kernel
 from sccli.spec import load_scenario
 
 

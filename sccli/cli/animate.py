@@ -51,10 +51,10 @@ def animate(
     """
     from rich.progress import Progress
 
+    from sccli.motion.track import track
     from sccli.report.animate import animate as render
     from sccli.spec.run import run_settings
     from sccli.spec.scenario import tolerances
-    from sccli.track import track
 
     with user_errors():
         if out_file.suffix.lower() != ".gif":

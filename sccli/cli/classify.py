@@ -83,8 +83,8 @@ def classify(
     sets: SetOption = None,
 ) -> None:
     """List every singularity along the path-induced curve: kind, velocity relation, place."""
-    from sccli.classify import Settings
-    from sccli.classify import classify as run
+    from sccli.curve.classify import Settings
+    from sccli.curve.classify import classify as run
     from sccli.report import events as report
     from sccli.report.files import to_json, write_set
 
@@ -153,7 +153,7 @@ def _matches(event, wanted: set[str]) -> bool:
 def _tracking_direction(sc_) -> int:
     """The way ``scp track`` first moves along ``s`` (sign of ``b nu_0`` at the start), so
     that both commands list the events in the same order."""
-    from sccli import sc
+    from sccli.core import sc
     from sccli.spec.run import run_settings
 
     run = run_settings(sc_.run, sc_.mechanism.n)

@@ -81,7 +81,7 @@ def map_command(
     det J_theta = 0 (S1, S3, S4 happen here), the locus det D_p phi = 0 (S2 happens
     here when the path is normal to the rods), and an optional path with its events.
     """
-    from sccli import workspace
+    from sccli.core import workspace
     from sccli.report.map_plot import plot_map
 
     with user_errors():
@@ -125,7 +125,7 @@ def map_command(
 
 def _events(sc_) -> list[dict]:
     """The scenario's events (as `scp classify` finds them) as map markers."""
-    from sccli.classify import Settings, classify
+    from sccli.curve.classify import Settings, classify
     from sccli.report.figures_classify import events_for_map
     from sccli.spec.classify import classify_settings
 

@@ -7,7 +7,7 @@ from typing import Annotated
 import typer
 
 from sccli.cli.common import ScenarioArg, SetOption, echo_raw, out, user_errors
-from sccli.point import describe_point
+from sccli.core.point import describe_point
 from sccli.report.files import to_json
 from sccli.report.show import render_point
 from sccli.spec import load_scenario

@@ -24,7 +24,7 @@ from sccli.cli.common import (
     output_dir,
     user_errors,
 )
-from sccli.integrate import INTEGRATORS
+from sccli.motion.integrate import INTEGRATORS
 from sccli.report.files import to_json
 from sccli.spec import SpecError, load_scenario
 from sccli.spec.run import run_settings
@@ -105,9 +105,9 @@ def track(
     """Simulate singularity-consistent tracking (paper eq. 19) and write its trajectory.
 
     Writes trajectory.csv and summary.json under --out (with --plot, also the figures)."""
+    from sccli.motion.track import track as run_track
     from sccli.report.figures_track import plot_track
     from sccli.report.trajectory import track_summary, track_tables, write_track
-    from sccli.track import track as run_track
 
     with user_errors():
         _check_format(fmt)
@@ -171,8 +171,8 @@ def compare(
     sets: SetOption = None,
 ) -> None:
     """Compare SC with resolved-rate and damped-least-squares tracking of the same path."""
-    from sccli.baselines import Limits
-    from sccli.compare import compare as run_compare
+    from sccli.motion.baselines import Limits
+    from sccli.motion.compare import compare as run_compare
     from sccli.report.trajectory import compare_dict, compare_table
 
     options = {

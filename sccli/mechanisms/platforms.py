@@ -21,7 +21,7 @@ The platforms (``name``: pose; twist):
   ``v`` the velocity of the platform origin and ``omega = phidot``.
 * ``spatial_pose`` (:class:`SpatialPosePlatform`): pose ``(x, y, z, r_x, r_y, r_z)``,
   position of the platform origin and rotation vector ``r`` of its orientation
-  (``R = exp([r]x)``, see :mod:`sccli.rotations`); twist ``(v, omega)`` in the world
+  (``R = exp([r]x)``, see :mod:`sccli.core.rotations`); twist ``(v, omega)`` in the world
   frame, ``v`` the velocity of the platform origin, ``[omega]x = Rdot R^T``.
 
 With ``P_i = p + R a_i`` and ``g_i = dphi_i/dP_i`` the row of ``D_p phi`` on the twist
@@ -37,7 +37,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sccli import rotations
+from sccli.core import rotations
 
 
 @dataclass(frozen=True)

@@ -2,7 +2,7 @@
 
 Frames are equally spaced in time. While the run passes an event, the event's chains
 are highlighted and its kind is written on the frame; a passage lasts as long as the
-chain's theta-measure (:func:`sccli.sc.measures`) stays below the near tolerance.
+chain's theta-measure (:func:`sccli.core.sc.measures`) stays below the near tolerance.
 GIFs are written by matplotlib's ``PillowWriter`` to a temporary file and renamed, so a
 failed run leaves no file.
 """
@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sccli import sc
+from sccli.core import sc
 from sccli.report import style
 from sccli.report.figures_mechanism import draw_mechanism, mechanism_limits
 

@@ -3,11 +3,11 @@
 * ``classify_path``: the path in the workspace, the part the path-induced curve visits
   drawn bold, every event marked by kind, the mechanism at the start (planar: over the
   reachable region and the locus ``det J_theta = 0``; spatial: a 3-D view).
-* ``classify_measures``: the scale-free measures of :func:`sccli.sc.measures` along the
+* ``classify_measures``: the scale-free measures of :func:`sccli.core.sc.measures` along the
   traced curve's arc length (per-chain theta, ``s``, ``nu``) on a log scale, with the
   tolerances ``tol`` and ``near_tol`` drawn and every event marked.
 
-The result object is :class:`sccli.classify.ClassifyResult` (``curve.q``, ``curve.arc``,
+The result object is :class:`sccli.curve.classify.ClassifyResult` (``curve.q``, ``curve.arc``,
 ``curve.theta``, ``curve.s``, ``curve.nu``, ``events``, ``settings``).
 """
 
@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sccli import workspace
+from sccli.core import workspace
 from sccli.report import style
 from sccli.report.figures_mechanism import draw_mechanism
 from sccli.report.figures_track import Figure, _save, event_dicts

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from sccli import sc, workspace
+from sccli.core import sc, workspace
 from sccli.report import style
 from sccli.report.figures_mechanism import draw_mechanism
 from sccli.report.figures_track import _mark_times, _save, event_dicts

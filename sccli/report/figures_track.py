@@ -11,7 +11,7 @@
   angles and the joint speeds against time, every event marked and labelled.
 
 Every function takes the mechanism, the path and a run (an object with ``t``, ``q``,
-``qdot``, ``eta`` and ``events``, like :class:`sccli.track.TrackResult`), writes one file
+``qdot``, ``eta`` and ``events``, like :class:`sccli.motion.track.TrackResult`), writes one file
 and returns a :class:`Figure` listing the events it marked.
 """
 
@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sccli import sc
+from sccli.core import sc
 from sccli.report import style
 from sccli.report.figures_mechanism import draw_mechanism, mechanism_limits
 

@@ -29,7 +29,7 @@ class MapFigure:
         Per mode combination, the polylines (``(k, 2)`` arrays) of ``det J_theta = 0``
         and of ``det D_p phi = 0`` as drawn; the last entry of ``dp_loci[k]`` may be the
         cloud of points where the determinant only touches zero (drawn dotted, see
-        :func:`sccli.workspace.touching_zeros`).
+        :func:`sccli.core.workspace.touching_zeros`).
     events : list of dict
         Every event marker drawn: ``kind``, ``label``, ``xy``, ``panel``.
     size : (int, int)
@@ -71,7 +71,7 @@ def plot_map(wmap, mechanism, out, path=None, events=(), start=None, fmt=None, t
 
     Parameters
     ----------
-    wmap : sccli.workspace.WorkspaceMap
+    wmap : sccli.core.workspace.WorkspaceMap
     mechanism : Mechanism
     out : path-like
         Output file (format from ``fmt`` or the suffix).
@@ -87,8 +87,8 @@ def plot_map(wmap, mechanism, out, path=None, events=(), start=None, fmt=None, t
     -------
     MapFigure
     """
-    from sccli import workspace
-    from sccli.workspace import path_polyline
+    from sccli.core import workspace
+    from sccli.core.workspace import path_polyline
 
     c = len(wmap.modes)
     ncols = 2 if c > 1 else 1

@@ -1,4 +1,4 @@
-"""Rich rendering of a :class:`~sccli.point.PointReport` (``scp show``)."""
+"""Rich rendering of a :class:`~sccli.core.point.PointReport` (``scp show``)."""
 
 from __future__ import annotations
 

@@ -37,7 +37,7 @@ def csv_columns(n: int) -> list[str]:
 
 
 def trajectory_csv(result) -> str:
-    """The CSV text of a :class:`~sccli.track.TrackResult`."""
+    """The CSV text of a :class:`~sccli.motion.track.TrackResult`."""
     n = result.eta.shape[1]
     data = np.column_stack([result.t, result.q, result.qdot, result.eta, result.nu, result.b])
     buffer = io.StringIO()

@@ -3,7 +3,7 @@
 ::
 
     classify:
-      tol: 1.0e-6        # singular below (scale-free measures, see sccli.sc)
+      tol: 1.0e-6        # singular below (scale-free measures, see sccli.core.sc)
       near_tol: 0.1      # near-singular between tol and near_tol
       direction: +1      # +1 (towards increasing s), -1, or both
       max_arc: 100       # largest arc length traced per direction

@@ -12,7 +12,7 @@ Poses are written as in :mod:`sccli.mechanisms.platforms`: position, then orient
     path: {type: spline, waypoints: [[...], [...], [...]]}               # >= 3 poses
 
 ``direction`` is the position direction (normalised); on a point platform a ``line`` is
-the foundation's :class:`~sccli.paths.Line` (``angle`` for planar lines). ``s`` is
+the foundation's :class:`~sccli.core.paths.Line` (``angle`` for planar lines). ``s`` is
 arc length of the position along lines and arcs, and the chord length between
 waypoints (``|dp|`` plus ``L`` times the turn angle) along a spline.
 """
@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from sccli import paths, rotations
+from sccli.core import paths, rotations
 from sccli.spec.fields import Field
 
 _ORIENT = ("to", "at", "interpolate", "axis", "rate")

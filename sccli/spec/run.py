@@ -21,8 +21,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sccli.integrate import INTEGRATORS
-from sccli.profiles import PROFILES, Constant, Quintic
+from sccli.motion.integrate import INTEGRATORS
+from sccli.motion.profiles import PROFILES, Constant, Quintic
 from sccli.spec.fields import Field
 
 _KEYS = (
@@ -61,11 +61,11 @@ class RunSettings:
     ----------
     duration, rate, transient : float
         Seconds, Hz, seconds.
-    b : profile (see :mod:`sccli.profiles`)
+    b : profile (see :mod:`sccli.motion.profiles`)
     gain : ndarray, shape (n,)
         Diagonal of the positive definite gain ``Lambda`` (eq. 17, 19).
     integrator : str
-        A key of :data:`sccli.integrate.INTEGRATORS`.
+        A key of :data:`sccli.motion.integrate.INTEGRATORS`.
     """
 
     duration: float

@@ -18,9 +18,9 @@ from pathlib import Path
 
 import numpy as np
 
-from sccli import sc
+from sccli.core import sc
+from sccli.core.paths import Line
 from sccli.mechanisms import Mechanism, Unreachable
-from sccli.paths import Line
 from sccli.spec import path_specs
 from sccli.spec.fields import Field, SpecError
 from sccli.spec.library import build_mechanism, library_entry
@@ -209,7 +209,7 @@ PATH_BUILDERS = {
 
 
 def tolerances(f: Field) -> tuple[float, float]:
-    """``tol`` and ``near_tol`` from a ``classify`` block (defaults from :mod:`sccli.sc`)."""
+    """``tol`` and ``near_tol`` from a ``classify`` block (defaults from :mod:`sccli.core.sc`)."""
     tol = f.get("tol", sc.TOL).positive()
     near = f.get("near_tol", sc.NEAR_TOL).positive()
     if near < tol:

@@ -1,6 +1,6 @@
 """Integrators for ``qdot = f(t, q)`` sampled at a control rate.
 
-``f`` takes and returns plain lists of floats (see :mod:`sccli.kernels` for why). Every
+``f`` takes and returns plain lists of floats (see :mod:`sccli.motion.kernels` for why). Every
 integrator returns an :class:`Integration` sampled at ``t_k = k h``, ``h = duration / N``,
 ``N = round(duration * rate)``:
 
@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sccli.sc import NUMERIC_ERRORS
+from sccli.core.sc import NUMERIC_ERRORS
 
 
 @dataclass(frozen=True)

@@ -9,7 +9,7 @@ kinematics is solved chain by chain, and three fields are evaluated:
   ``|l - m| <= |P - B| <= l + m``);
 * ``jtheta`` - a signed field whose zero contour is the locus ``det J_theta = 0``
   (paper eq. 14, S1/S3/S4 candidates): inside the reachable region it is the squared
-  smallest theta-measure of :func:`sccli.sc.measures` (squared so that it grows
+  smallest theta-measure of :func:`sccli.core.sc.measures` (squared so that it grows
   linearly with the distance from the locus, which makes linear contour interpolation
   accurate), outside it is minus the largest reach gap. For rotary legs
   ``det J_theta = 0`` exactly on the reachable region's boundary (a chain extended or
@@ -28,7 +28,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sccli import sc
+from sccli.core import sc
 
 
 def _rotary_gap(legs, points):
@@ -77,7 +77,7 @@ class WorkspaceMap:
     theta : ndarray, shape (c, ny, nx, n)
         Actuator angles from the inverse kinematics (NaN where the chain cannot reach).
     theta_measure : ndarray, shape (c, ny, nx, n)
-        Scale-free theta-measures of :func:`sccli.sc.measures` (NaN where unreachable).
+        Scale-free theta-measures of :func:`sccli.core.sc.measures` (NaN where unreachable).
     jtheta : ndarray, shape (c, ny, nx)
         Signed field, zero on ``det J_theta = 0`` (module docstring).
     dp : ndarray, shape (c, ny, nx)

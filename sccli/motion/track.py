@@ -1,9 +1,9 @@
 """Closed-loop singularity-consistent tracking along a path (paper section 5, eq. 19).
 
 :func:`track` integrates ``qdot = -J^+ Lambda eta + b(t) nu(q)`` (see
-:mod:`sccli.controller`) from a start ``q0`` that may lie off the path-induced curve,
+:mod:`sccli.motion.controller`) from a start ``q0`` that may lie off the path-induced curve,
 samples it at the control rate, finds the singular points passed
-(:mod:`sccli.passages`) and returns a :class:`TrackResult` with a status, like
+(:mod:`sccli.motion.passages`) and returns a :class:`TrackResult` with a status, like
 ``scipy.integrate.solve_ivp``:
 
 * ``completed`` - the run reached its duration;
@@ -20,11 +20,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from sccli import sc
-from sccli.controller import sc_field, sc_rate
-from sccli.integrate import INTEGRATORS
-from sccli.kernels import point_kernel
-from sccli.passages import Passage, find_passages
+from sccli.core import sc
+from sccli.motion.controller import sc_field, sc_rate
+from sccli.motion.integrate import INTEGRATORS
+from sccli.motion.kernels import point_kernel
+from sccli.motion.passages import Passage, find_passages
 
 
 @dataclass(frozen=True)
@@ -109,15 +109,15 @@ def track(mechanism, path, q0, run, tol=sc.TOL, near_tol=sc.NEAR_TOL, progress=N
     Parameters
     ----------
     mechanism, path
-        A :class:`~sccli.mechanisms.Mechanism` and a path of :mod:`sccli.paths`.
+        A :class:`~sccli.mechanisms.Mechanism` and a path of :mod:`sccli.core.paths`.
     q0 : array_like, shape (n+1,)
         Start ``(s, theta)``; may lie off ``eta = 0``.
     run : sccli.spec.run.RunSettings
     tol, near_tol : float
-        Classification tolerances for the events (see :mod:`sccli.sc`).
+        Classification tolerances for the events (see :mod:`sccli.core.sc`).
     progress : callable(fraction) or None
     fast : bool
-        Use a float kernel from :data:`sccli.kernels.KERNELS` when one fits.
+        Use a float kernel from :data:`sccli.motion.kernels.KERNELS` when one fits.
 
     Returns
     -------

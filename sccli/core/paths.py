@@ -25,8 +25,8 @@ from functools import partial
 
 import numpy as np
 
-from sccli import rotations
-from sccli.text import vector
+from sccli.core import rotations
+from sccli.core.text import vector
 
 #: Vectors in path descriptions: ``(1, 0.5)``, 4 digits.
 _fmt = partial(vector, digits=4, brackets="()")

@@ -1,8 +1,8 @@
 """Every singularity along the path-induced curve, located and classified (paper section 3).
 
 :func:`classify` pulls the start onto ``eta(q) = 0`` (minimum-norm Newton), traces the curve
-by predictor-corrector continuation (:mod:`sccli.trace`), runs the event tests of
-:mod:`sccli.events` on every step, and stops on the first of:
+by predictor-corrector continuation (:mod:`sccli.curve.trace`), runs the event tests of
+:mod:`sccli.curve.events` on every step, and stops on the first of:
 
 * ``closed`` - back at the start (a closed curve, as for the paper's five-bar);
 * ``left_s_range`` - the path parameter left ``path.s_range``;
@@ -11,7 +11,7 @@ by predictor-corrector continuation (:mod:`sccli.trace`), runs the event tests o
 * ``max_arc`` - the arc length limit;
 * ``failed`` - the corrector could not continue (the message says where and why).
 
-Arc length is measured in the scaled coordinates of :mod:`sccli.trace` (a length).
+Arc length is measured in the scaled coordinates of :mod:`sccli.curve.trace` (a length).
 The result is returned, never printed, like ``scipy.integrate.solve_ivp``'s ``OdeResult``.
 """
 
@@ -21,11 +21,11 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from sccli import sc
-from sccli.events import Event, merge, minimum_events, piece_events
-from sccli.stops import Termination, closure, collapse, periods, range_exit, stall_message
-from sccli.text import vector
-from sccli.trace import Curve, Piece, Sample, Stepper, start_sigma
+from sccli.core import sc
+from sccli.core.text import vector
+from sccli.curve.events import Event, merge, minimum_events, piece_events
+from sccli.curve.stops import Termination, closure, collapse, periods, range_exit, stall_message
+from sccli.curve.trace import Curve, Piece, Sample, Stepper, start_sigma
 
 SCHEMA = "sccli.classify/1"
 KINDS = ("S1", "S2", "S3", "S4")
@@ -152,7 +152,7 @@ def classify(mechanism, path, q0, settings: Settings | None = None) -> ClassifyR
     Parameters
     ----------
     mechanism : sccli.mechanisms.Mechanism
-    path : a path of :mod:`sccli.paths`
+    path : a path of :mod:`sccli.core.paths`
     q0 : ndarray, shape (n+1,)
         Start ``(s, theta)``; it may lie off ``eta = 0`` (it is pulled on first).
     settings : Settings

@@ -12,9 +12,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sccli import sc
-from sccli.baselines import BASELINES, Limits, TimeLaw, baseline
-from sccli.track import TrackResult, track
+from sccli.core import sc
+from sccli.motion.baselines import BASELINES, Limits, TimeLaw, baseline
+from sccli.motion.track import TrackResult, track
 
 
 @dataclass(frozen=True)
@@ -30,7 +30,7 @@ class Comparison:
 
 def compare(mechanism, path, q0, run, limits=None, tol=sc.TOL, near_tol=sc.NEAR_TOL,
             progress=None) -> Comparison:  # fmt: skip
-    """Run SC, then every baseline in :data:`sccli.baselines.BASELINES`, and assess them."""
+    """Run SC, then every baseline in :data:`sccli.motion.baselines.BASELINES`, and assess them."""
     limits = limits or Limits()
     parts = 1 + len(BASELINES)
 

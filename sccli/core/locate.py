@@ -1,13 +1,13 @@
 """Locate and classify singular points along a 1-D parametrisation (DESIGN section 2).
 
-The shared core of :mod:`sccli.events` (``classify``: a piece of the traced curve) and
-:mod:`sccli.passages` (``track``: a Hermite-interpolated time interval). A parametrisation is
+The shared core of :mod:`sccli.curve.events` (``classify``: a piece of the traced curve) and
+:mod:`sccli.motion.passages` (``track``: a Hermite-interpolated time interval). A parametrisation is
 a :class:`Param`: a callable ``point(tau) -> x`` on ``[lo, hi]`` with ``lin(x)`` its
-:class:`sccli.sc.Linearization`. No I/O.
+:class:`sccli.core.sc.Linearization`. No I/O.
 
 * **Sign change** of a scalar test function (``nu_0 = det J_theta`` for S1; on the curve also
   ``nu_u . chord`` for Type B): located by ``brentq``, the point is classified by
-  :func:`sccli.sc.classify_point` and kept if it is S1, S3 or S4 (possibly near).
+  :func:`sccli.core.sc.classify_point` and kept if it is S1, S3 or S4 (possibly near).
 * **Local minimum** of the ``s`` or ``nu`` measure: three consecutive samples are a
   candidate by one rule, :func:`candidates` (a lower estimate of the true minimum lies below
   ``near_tol``); located by bounded minimisation. A minimum of ``s`` below ``near_tol`` is
@@ -26,7 +26,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sccli import sc
+from sccli.core import sc
 
 #: Default location tolerance on the parameter ``tau``.
 XTOL = 1e-10
@@ -78,7 +78,7 @@ def nu0(lin: sc.Linearization) -> float:
 
 
 def measure(lin: sc.Linearization, name: str) -> float:
-    """The scale-free measure ``name`` (``s`` or ``nu``) of :func:`sccli.sc.measures`."""
+    """The scale-free measure ``name`` (``s`` or ``nu``) of :func:`sccli.core.sc.measures`."""
     return float(getattr(sc.measures(lin), name))
 
 

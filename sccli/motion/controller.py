@@ -29,7 +29,7 @@ import math
 
 import numpy as np
 
-from sccli import sc
+from sccli.core import sc
 
 
 def min_norm(J: np.ndarray, nu: np.ndarray, v: np.ndarray) -> np.ndarray:

@@ -6,7 +6,7 @@ inner loop works on plain Python floats:
 
 * :data:`KERNELS` holds closed-form float kernels for (leg model, platform, path)
   combinations; each evaluates exactly the model of :mod:`sccli.mechanisms` and
-  :mod:`sccli.paths` (tests compare them with :func:`sccli.sc.linearize` to 1e-12).
+  :mod:`sccli.core.paths` (tests compare them with :func:`sccli.core.sc.linearize` to 1e-12).
 * Any other mechanism goes through :meth:`Mechanism.linearize` once per evaluation
   (:func:`generic_kernel`), which works for every ``n`` and for full ``D_theta``.
 
@@ -20,7 +20,7 @@ import math
 
 import numpy as np
 
-from sccli.paths import ConstantOrientation, Line, LinePosition, PosePath
+from sccli.core.paths import ConstantOrientation, Line, LinePosition, PosePath
 
 
 def planar_rotary_rod_on_line(mechanism, path):

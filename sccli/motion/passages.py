@@ -8,9 +8,9 @@ Test functions (the classifier's, DESIGN section 2), on the samples:
 
 Between samples the trajectory is the cubic Hermite interpolant of ``q`` and ``qdot``
 (error O(h^4), matching RK4). Location (Brent's method for roots, bounded Brent for minima),
-the candidate rule for minima, classification with :func:`sccli.sc.classify_point` and the
-duplicate rule are the shared core :mod:`sccli.locate` (also used by ``classify``,
-:mod:`sccli.events`); this module supplies the parametrisation by time.
+the candidate rule for minima, classification with :func:`sccli.core.sc.classify_point` and the
+duplicate rule are the shared core :mod:`sccli.core.locate` (also used by ``classify``,
+:mod:`sccli.curve.events`); this module supplies the parametrisation by time.
 """
 
 from __future__ import annotations
@@ -19,8 +19,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sccli import locate, sc
-from sccli.locate import BESIDE, fold_beside_s1
+from sccli.core import locate, sc
+from sccli.core.locate import BESIDE, fold_beside_s1
 
 #: Location tolerances in time (s): sign changes, minima.
 ROOT_XTOL = 1e-13

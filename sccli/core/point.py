@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sccli import sc
+from sccli.core import sc
 
 
 @dataclass(frozen=True)

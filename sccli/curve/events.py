@@ -1,6 +1,6 @@
 """Event detection and location along a traced curve (DESIGN section 2).
 
-Test functions, all evaluated on accepted samples of :mod:`sccli.trace`:
+Test functions, all evaluated on accepted samples of :mod:`sccli.curve.trace`:
 
 * **S1** - the tangent's ``s`` component changes sign (``nu_0 = det J_theta`` crosses zero)
   while ``nu`` does not flip against the continued tangent. Located by ``brentq`` on ``nu_0``
@@ -9,13 +9,13 @@ Test functions, all evaluated on accepted samples of :mod:`sccli.trace`:
   bifurcation ``nu`` passes through zero along the branch). Located by ``brentq`` on
   ``nu_u . chord``; also any local minimum of the ``nu`` measure below the near tolerance,
   located by bounded minimisation. S3 or S4 follows from how many theta-measures are below
-  ``tol`` at the located point (:func:`sccli.sc.classify_point`).
+  ``tol`` at the located point (:func:`sccli.core.sc.classify_point`).
 * **S2** - a local minimum of the ``s`` measure (``max_i |j_s,i|`` normalised), located by
   bounded minimisation; singular below ``tol``, near-S2 between ``tol`` and ``near_tol``.
 
-Location, classification and duplicate rules are the shared core :mod:`sccli.locate` (also
-used by ``track``, :mod:`sccli.passages`); this module supplies the parametrisation: pieces of
-curve (:class:`sccli.trace.Piece`, curve points on hyperplanes normal to the chord), so every
+Location, classification and duplicate rules are the shared core :mod:`sccli.core.locate`
+(also used by ``track``, :mod:`sccli.motion.passages`); this module supplies the
+parametrisation: pieces of curve (:class:`sccli.curve.trace.Piece`, curve points on hyperplanes normal to the chord), so every
 evaluated point lies on ``eta = 0``. Location tolerance: :data:`XTOL` = ``1e-10`` of the piece
 parameter (pieces are shorter than the length scale, so at most about ``1e-10`` in ``s``).
 """
@@ -26,9 +26,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from sccli import locate, sc
-from sccli.locate import BESIDE, MINIMA
-from sccli.trace import Curve, Piece, Sample
+from sccli.core import locate, sc
+from sccli.core.locate import BESIDE, MINIMA
+from sccli.curve.trace import Curve, Piece, Sample
 
 #: Location tolerance on the piece parameter (pieces are shorter than the length scale).
 XTOL = locate.XTOL
@@ -78,14 +78,14 @@ class Event:
 
     @property
     def point(self) -> sc.PointClass:
-        """The event's classification as an :class:`sccli.sc.PointClass`."""
+        """The event's classification as an :class:`sccli.core.sc.PointClass`."""
         return sc.PointClass(
             self.kind, self.relation, self.near, self.measure, self.chains, self.measures
         )
 
     @property
     def label(self) -> str:
-        """``S1``, ``near-S2`` ...: :attr:`sccli.sc.PointClass.label`."""
+        """``S1``, ``near-S2`` ...: :attr:`sccli.core.sc.PointClass.label`."""
         return self.point.label
 
     def to_dict(self) -> dict:
@@ -213,7 +213,7 @@ def merge(events: list, length: float, near_tol: float = sc.NEAR_TOL) -> list:
     """Events in order of arc length, duplicates (same kind, same place) merged.
 
     Of two duplicates (within ``1e-6`` of the curve's length scale) the one with the smaller
-    measure is kept (:func:`sccli.locate.dedupe`). A near-Type-B minimum right beside an exact
+    measure is kept (:func:`sccli.core.locate.dedupe`). A near-Type-B minimum right beside an exact
     S1 event on the same chains (within :data:`BESIDE` of the length scale) is the same place
     seen by a second test: it is folded into the S1 event as a note ("close to Type B"), so
     one place gives one row.

@@ -30,7 +30,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from sccli import sc
+from sccli.core import sc
 
 #: Largest turn of the tangent (rad) accepted in one step.
 MAX_ANGLE = 0.25
@@ -106,7 +106,7 @@ class Curve:
 
     def residual(self, u: np.ndarray):
         """``eta`` and ``J_u`` at ``u``, straight from ``Mechanism.linearize`` (the corrector's
-        inner loop; :func:`sccli.sc.linearize` builds the same plus what measures need)."""
+        inner loop; :func:`sccli.core.sc.linearize` builds the same plus what measures need)."""
         q = u / self.scale
         eta, d_pose, d_theta = self.mechanism.linearize(self.path.gamma(q[0]), q[1:])
         J = np.empty((len(eta), len(u)))

@@ -21,11 +21,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sccli import sc
-from sccli.integrate import INTEGRATORS
-from sccli.kernels import point_kernel
-from sccli.profiles import smoothstep5
-from sccli.track import TrackResult
+from sccli.core import sc
+from sccli.motion.integrate import INTEGRATORS
+from sccli.motion.kernels import point_kernel
+from sccli.motion.profiles import smoothstep5
+from sccli.motion.track import TrackResult
 
 
 @dataclass(frozen=True)

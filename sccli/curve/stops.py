@@ -1,6 +1,6 @@
 """How a trace ends: closure, leaving ``s_range``, a Type B stall, numerical failure.
 
-Helpers of :func:`sccli.classify.classify`; each stop candidate is a tuple
+Helpers of :func:`sccli.curve.classify.classify`; each stop candidate is a tuple
 ``(arc, status, message, u)`` with ``u`` the scaled point where the trace ends.
 """
 
@@ -10,9 +10,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sccli.events import Event
-from sccli.text import vector
-from sccli.trace import Curve, Piece, Sample
+from sccli.core.text import vector
+from sccli.curve.events import Event
+from sccli.curve.trace import Curve, Piece, Sample
 
 
 @dataclass(frozen=True)
