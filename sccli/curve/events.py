@@ -13,11 +13,12 @@ Test functions, all evaluated on accepted samples of :mod:`sccli.curve.trace`:
 * **S2** - a local minimum of the ``s`` measure (``max_i |j_s,i|`` normalised), located by
   bounded minimisation; singular below ``tol``, near-S2 between ``tol`` and ``near_tol``.
 
-Location, classification and duplicate rules are the shared core :mod:`sccli.core.locate`
-(also used by ``track``, :mod:`sccli.motion.passages`); this module supplies the
-parametrisation: pieces of curve (:class:`sccli.curve.trace.Piece`, curve points on hyperplanes normal to the chord), so every
-evaluated point lies on ``eta = 0``. Location tolerance: :data:`XTOL` = ``1e-10`` of the piece
-parameter (pieces are shorter than the length scale, so at most about ``1e-10`` in ``s``).
+Location, classification and duplicate rules are the shared core :mod:`sccli.core.locate` (also
+used by ``track``, :mod:`sccli.motion.passages`); this module supplies the parametrisation:
+pieces of curve (:class:`sccli.curve.trace.Piece`, curve points on hyperplanes normal to the
+chord), so every evaluated point lies on ``eta = 0``. Location tolerance: :data:`XTOL` =
+``1e-10`` of the piece parameter (pieces are shorter than the length scale, so at most about
+``1e-10`` in ``s``).
 """
 
 from __future__ import annotations
