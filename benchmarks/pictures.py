@@ -19,14 +19,12 @@ from sccli.report.animate import animate
 from sccli.report.figures_track import plot_track
 from sccli.report.map_plot import plot_map
 from sccli.spec import load_scenario
-from sccli.spec.run import run_settings
-from sccli.spec.scenario import tolerances
 
 
 def main(name="five_bar_paper"):
     sc_ = load_scenario(name)
-    tol, near = tolerances(sc_.classify)
-    result = track(sc_.mechanism, sc_.path, sc_.q0, run_settings(sc_.run, sc_.mechanism.n),
+    tol, near = sc_.tolerances
+    result = track(sc_.mechanism, sc_.path, sc_.q0, sc_.track_settings,
                    tol, near)  # fmt: skip
     out = Path(tempfile.mkdtemp(prefix="sccli-bench-"))
     wmap = workspace.workspace_map(sc_.mechanism, resolution=300)

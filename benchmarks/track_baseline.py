@@ -14,7 +14,6 @@ from timing import median_time  # noqa: E402
 from sccli.core import sc
 from sccli.motion.track import track
 from sccli.spec import load_scenario
-from sccli.spec.run import run_settings
 
 
 def naive_track(mechanism, path, q0, run):
@@ -44,7 +43,7 @@ def naive_track(mechanism, path, q0, run):
 def main(name="five_bar_paper", duration=None):
     sets = [f"run.duration={duration}"] if duration else []
     s = load_scenario(name, sets)
-    run = run_settings(s.run, s.mechanism.n)
+    run = s.track_settings
     fast, result = median_time(lambda: track(s.mechanism, s.path, s.q0, run))
     slow, naive = median_time(lambda: naive_track(s.mechanism, s.path, s.q0, run))
     diff = np.abs(naive - result.q).max()

@@ -15,12 +15,11 @@ from sccli.motion.integrate import rk4
 from sccli.motion.kernels import point_kernel
 from sccli.motion.track import track
 from sccli.spec import load_scenario
-from sccli.spec.run import run_settings
 
 
 def main(name="five_bar_paper"):
     s = load_scenario(name)
-    m, run = s.mechanism, run_settings(s.run, s.mechanism.n)
+    m, run = s.mechanism, s.track_settings
     kernel = point_kernel(m, s.path)
     field = sc_field(kernel, run.b, run.gain, run.normalize, m.diagonal)
     whole = median_seconds(lambda: track(m, s.path, s.q0, run))

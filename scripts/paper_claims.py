@@ -14,9 +14,6 @@ import numpy as np
 from sccli.curve.classify import Settings, classify
 from sccli.motion.track import track
 from sccli.spec import load_scenario
-from sccli.spec.classify import classify_settings
-from sccli.spec.run import run_settings
-from sccli.spec.scenario import tolerances
 
 
 @dataclass
@@ -40,10 +37,10 @@ class Example:
 def run_example(name: str) -> Example:
     """Classify and track a built-in scenario with its own settings."""
     sc_ = load_scenario(name)
-    settings = run_settings(sc_.run, sc_.mechanism.n)
-    tol, near = tolerances(sc_.classify)
+    settings = sc_.track_settings
+    tol, near = sc_.tolerances
     tr = track(sc_.mechanism, sc_.path, sc_.q0, settings, tol, near)
-    cl = classify(sc_.mechanism, sc_.path, sc_.q0, Settings(**classify_settings(sc_.classify)))
+    cl = classify(sc_.mechanism, sc_.path, sc_.q0, Settings(**sc_.classify_options))
     return Example(sc_, settings, tr, cl)
 
 

@@ -9,14 +9,13 @@ from sccli.motion.baselines import Limits, TimeLaw
 from sccli.motion.compare import compare
 from sccli.motion.profiles import smoothstep5
 from sccli.spec import load_scenario
-from sccli.spec.run import run_settings
 
 
 @pytest.fixture(scope="module")
 def comparison():
     s = load_scenario("five_bar_paper")
     limits = Limits(joint_speed=1e3)  # high, so that the growth itself is visible
-    return compare(s.mechanism, s.path, s.q0, run_settings(s.run, 2), limits)
+    return compare(s.mechanism, s.path, s.q0, s.track_settings, limits)
 
 
 def test_time_law_integrates_its_speed():
@@ -61,7 +60,7 @@ def test_resolved_rate_speed_grows_without_bound_at_the_first_s1(comparison):
 
 def test_resolved_rate_stops_at_the_first_s1_with_a_real_speed_limit():
     s = load_scenario("five_bar_paper", ["run.duration=3"])
-    c = compare(s.mechanism, s.path, s.q0, run_settings(s.run, 2), Limits(joint_speed=10.0))
+    c = compare(s.mechanism, s.path, s.q0, s.track_settings, Limits(joint_speed=10.0))
     row = c.rows[1]
     assert row["status"] == "stopped"
     assert row["failure"]["kind"] == "joint speed limit exceeded"

@@ -10,7 +10,6 @@ import pytest
 from sccli.curve.classify import classify
 from sccli.motion.track import track
 from sccli.spec import load_scenario
-from sccli.spec.run import run_settings
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 
@@ -55,7 +54,7 @@ def test_coupled_actuators_name_both_motors_at_s1():
 
 def test_track_runs_on_an_equation_spec():
     s = load_scenario(str(EXAMPLES / "five_bar_coupled.yaml"), ["run.duration=5"])
-    r = track(s.mechanism, s.path, s.q0, run_settings(s.run, s.mechanism.n))
+    r = track(s.mechanism, s.path, s.q0, s.track_settings)
     assert r.status == "completed"
     assert np.abs(r.eta[r.t > 3]).max() < 1e-9
     s1 = [e.q[0] for e in r.events if e.point.kind == "S1"]

@@ -23,7 +23,6 @@ from sccli.report.figures_classify import (
 )
 from sccli.report.map_plot import plot_map
 from sccli.spec import load_scenario
-from sccli.spec.classify import classify_settings
 
 BASES = np.array([[1.0, 0.0], [-1.0, 0.0]])
 REACH = 1.0 + 1.12
@@ -32,7 +31,7 @@ REACH = 1.0 + 1.12
 def classified(name):
     sc_ = load_scenario(name)
     return sc_, classify(sc_.mechanism, sc_.path, sc_.q0,
-                         Settings(**classify_settings(sc_.classify)))  # fmt: skip
+                         Settings(**sc_.classify_options))  # fmt: skip
 
 
 @pytest.fixture(scope="module")

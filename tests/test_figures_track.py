@@ -18,16 +18,14 @@ from sccli.cli import app
 from sccli.motion.track import track
 from sccli.report import figures_track as ft
 from sccli.spec import load_scenario
-from sccli.spec.run import run_settings
-from sccli.spec.scenario import tolerances
 
 FAST = {"five_bar_paper": ["run.rate=200"], "hexa_paper": ["run.rate=200", "run.duration=4"]}
 
 
 def tracked(name):
     sc_ = load_scenario(name, FAST[name])
-    tol, near = tolerances(sc_.classify)
-    run = run_settings(sc_.run, sc_.mechanism.n)
+    tol, near = sc_.tolerances
+    run = sc_.track_settings
     return sc_, track(sc_.mechanism, sc_.path, sc_.q0, run, tol, near)
 
 

@@ -9,7 +9,6 @@ from sccli.core import sc
 from sccli.curve.classify import classify
 from sccli.motion.track import track
 from sccli.spec import load_scenario
-from sccli.spec.run import run_settings
 
 
 @pytest.fixture(scope="module")
@@ -19,7 +18,7 @@ def hexa():
 
 @pytest.fixture(scope="module")
 def hexa_run(hexa):
-    return track(hexa.mechanism, hexa.path, hexa.q0, run_settings(hexa.run, hexa.mechanism.n))
+    return track(hexa.mechanism, hexa.path, hexa.q0, hexa.track_settings)
 
 
 def arm_rod_in_axis_plane(mechanism, path, q, chain):

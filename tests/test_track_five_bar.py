@@ -10,7 +10,6 @@ import pytest
 from sccli.core import sc
 from sccli.motion.track import track
 from sccli.spec import load_scenario
-from sccli.spec.run import run_settings
 
 A, L, M = 1.0, 1.0, 1.12
 U = np.array([np.cos(3 * np.pi / 4), np.sin(3 * np.pi / 4)])
@@ -27,7 +26,7 @@ def extension_s(base):
 @pytest.fixture(scope="module")
 def paper_run():
     s = load_scenario("five_bar_paper")
-    return s, track(s.mechanism, s.path, s.q0, run_settings(s.run, 2))
+    return s, track(s.mechanism, s.path, s.q0, s.track_settings)
 
 
 def test_start_is_off_the_manifold_and_error_vanishes_after_3s(paper_run):
@@ -102,7 +101,7 @@ def test_full_cycle_returns_close_to_the_start(paper_run):
 
 def test_rk4_convergence_fourth_order():
     s = load_scenario("five_bar_paper", ["run.duration=4"])
-    base = run_settings(s.run, 2)
+    base = s.track_settings
     runs = [
         track(s.mechanism, s.path, s.q0, replace(base, rate=rate)) for rate in (50.0, 100.0, 200.0)
     ]
@@ -116,9 +115,9 @@ def test_rk4_convergence_fourth_order():
 
 def test_adaptive_agrees_with_rk4():
     s = load_scenario("five_bar_paper", ["run.duration=3"])
-    rk = track(s.mechanism, s.path, s.q0, run_settings(s.run, 2))
+    rk = track(s.mechanism, s.path, s.q0, s.track_settings)
     s2 = load_scenario("five_bar_paper", ["run.duration=3", "run.integrator=adaptive"])
-    ad = track(s2.mechanism, s2.path, s2.q0, run_settings(s2.run, 2))
+    ad = track(s2.mechanism, s2.path, s2.q0, s2.track_settings)
     assert ad.status == "completed"
     np.testing.assert_allclose(ad.t, rk.t)
     assert np.abs(ad.q - rk.q).max() < 1e-9

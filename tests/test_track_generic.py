@@ -9,7 +9,6 @@ import numpy as np
 from sccli.mechanisms import Mechanism
 from sccli.motion.track import track
 from sccli.spec import load_scenario
-from sccli.spec.run import run_settings
 
 
 @dataclass(frozen=True)
@@ -25,7 +24,7 @@ class FullFiveBar(Mechanism):
 
 def test_fast_generic_and_full_paths_agree():
     s = load_scenario("five_bar_paper", ["run.duration=4"])
-    run = run_settings(s.run, 2)
+    run = s.track_settings
     fast = track(s.mechanism, s.path, s.q0, run)
     generic = track(s.mechanism, s.path, s.q0, run, fast=False)
     full_mech = FullFiveBar(**{k: getattr(s.mechanism, k) for k in Mechanism.__dataclass_fields__})
@@ -39,14 +38,14 @@ def test_fast_generic_and_full_paths_agree():
 
 def test_normalized_b_is_the_speed_along_the_curve():
     s = load_scenario("five_bar_paper", ["run.duration=4", "run.normalize=true", "run.b=0.7"])
-    r = track(s.mechanism, s.path, s.q0, run_settings(s.run, 2))
+    r = track(s.mechanism, s.path, s.q0, s.track_settings)
     on = r.t > 3.0  # once on the curve the feedback term vanishes: |qdot| = |b|
     np.testing.assert_allclose(np.linalg.norm(r.qdot[on], axis=1), 0.7, rtol=1e-8)
 
 
 def test_gain_per_chain_sets_each_chains_decay():
     s = load_scenario("five_bar_paper", ["run.duration=0.5", "run.gain=[4, 16]"])
-    run = run_settings(s.run, 2)
+    run = s.track_settings
     r = track(s.mechanism, s.path, s.q0, replace(run, transient=0.0))
     # on a nonsingular J, eq. 19 gives edot = J qdot = -Lambda e: eta_i = eta_i(0) exp(-g_i t)
     k = int(np.searchsorted(r.t, 0.2))

@@ -53,8 +53,6 @@ def animate(
 
     from sccli.motion.track import track
     from sccli.report.animate import animate as render
-    from sccli.spec.run import run_settings
-    from sccli.spec.scenario import tolerances
 
     with user_errors():
         if out_file.suffix.lower() != ".gif":
@@ -71,8 +69,8 @@ def animate(
                 f"{sc_.source}: mechanism: animate draws the legs, and a {sc_.mechanism.kind!r}"
                 " mechanism has no leg geometry to draw (use scp track --plot for its histories)"
             )
-        run = run_settings(sc_.run, sc_.mechanism.n)
-        tol, near = tolerances(sc_.classify)
+        run = sc_.track_settings
+        tol, near = sc_.tolerances
     result = track(sc_.mechanism, sc_.path, sc_.q0, run, tol, near)
     if result.status == "failed" or len(result.t) < 2:
         fail(EXIT_COMPUTE, f"tracking {result.status}: {result.message}")

@@ -154,19 +154,17 @@ def _tracking_direction(sc_) -> int:
     """The way ``scp track`` first moves along ``s`` (sign of ``b nu_0`` at the start), so
     that both commands list the events in the same order."""
     from sccli.core import sc
-    from sccli.spec.run import run_settings
 
-    run = run_settings(sc_.run, sc_.mechanism.n)
+    run = sc_.track_settings
     b = run.b(0.5 * run.duration)  # past any start ramp
     return sc.s_direction(sc.linearize(sc_.mechanism, sc_.path, sc_.q0), b)
 
 
 def _settings(sc_, direction: str, tol, near_tol, max_arc) -> dict:
     """The scenario's ``classify:`` block, overridden by the command-line options."""
-    from sccli.spec.classify import classify_settings
     from sccli.spec.classify import direction as read_direction
 
-    values = classify_settings(sc_.classify)
+    values = dict(sc_.classify_options)
     if direction:
         values["direction"] = read_direction(Field(direction, "--direction", _CLI))
     elif "direction" not in values:

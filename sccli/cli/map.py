@@ -127,9 +127,8 @@ def _events(sc_) -> list[dict]:
     """The scenario's events (as `scp classify` finds them) as map markers."""
     from sccli.curve.classify import Settings, classify
     from sccli.report.figures_classify import events_for_map
-    from sccli.spec.classify import classify_settings
 
-    settings = Settings(**classify_settings(sc_.classify))
+    settings = Settings(**sc_.classify_options)
     result = classify(sc_.mechanism, sc_.path, sc_.q0, settings)
     return events_for_map(sc_.mechanism, sc_.path, result)
 

@@ -11,7 +11,6 @@ from sccli.core.point import describe_point
 from sccli.report.files import to_json
 from sccli.report.show import render_point
 from sccli.spec import load_scenario
-from sccli.spec.scenario import tolerances
 
 
 def show(
@@ -28,7 +27,7 @@ def show(
 
             raise SpecError(f"--format: expected table or json, got {fmt!r}")
         sc_ = load_scenario(scenario, sets or [])
-        tol, near = tolerances(sc_.classify)
+        tol, near = sc_.tolerances
         report = describe_point(sc_.mechanism, sc_.path, sc_.q0, tol, near)
     if fmt == "json":
         data = {

@@ -27,8 +27,6 @@ from sccli.cli.common import (
 from sccli.motion.integrate import INTEGRATORS
 from sccli.report.files import to_json
 from sccli.spec import SpecError, load_scenario
-from sccli.spec.run import run_settings
-from sccli.spec.scenario import tolerances
 
 Duration = Annotated[float, typer.Option("--duration", help="Seconds (run.duration).")]
 Gain = Annotated[
@@ -73,7 +71,7 @@ def _load(scenario: str, sets: list[str], **run):
         sets.append(f"{key}={run.pop('b')!r}")
     sets += [f"run.{k}={v}" for k, v in run.items() if v is not None]
     sc_ = load_scenario(scenario, sets)
-    return sc_, run_settings(sc_.run, sc_.mechanism.n), tolerances(sc_.classify)
+    return sc_, sc_.track_settings, sc_.tolerances
 
 
 def _check_format(fmt: str) -> None:

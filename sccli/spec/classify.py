@@ -12,8 +12,8 @@
 
 from __future__ import annotations
 
+from sccli.core import sc
 from sccli.spec.fields import Field
-from sccli.spec.scenario import tolerances
 
 FIELDS = ("tol", "near_tol", "direction", "max_arc", "step")
 #: Accepted spellings of ``direction`` -> +1, -1 or 0 (both).
@@ -39,3 +39,12 @@ def classify_settings(f: Field) -> dict:
         if f.has(key):
             out[key] = f[key].positive()
     return out
+
+
+def tolerances(f: Field) -> tuple[float, float]:
+    """``tol`` and ``near_tol`` from a ``classify`` block (defaults from :mod:`sccli.core.sc`)."""
+    tol = f.get("tol", sc.TOL).positive()
+    near = f.get("near_tol", sc.NEAR_TOL).positive()
+    if near < tol:
+        raise f["near_tol"].error(f"near_tol ({near:g}) must not be below tol ({tol:g})")
+    return tol, near

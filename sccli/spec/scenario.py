@@ -18,13 +18,14 @@ from pathlib import Path
 
 import numpy as np
 
-from sccli.core import sc
 from sccli.core.paths import Line
 from sccli.mechanisms import Mechanism, Unreachable
 from sccli.spec import path_specs
+from sccli.spec.classify import classify_settings
 from sccli.spec.fields import Field, SpecError
 from sccli.spec.library import build_mechanism, library_entry
 from sccli.spec.overrides import apply_overrides
+from sccli.spec.run import RunSettings, run_settings
 from sccli.spec.yamlio import read_yaml
 
 SCENARIO_DIR = Path(__file__).resolve().parent.parent / "scenarios"
@@ -41,8 +42,13 @@ class Scenario:
         Start in augmented coordinates ``(s, theta)``; it may lie off ``eta = 0``.
     start_note : str
         How ``q0`` was obtained (explicit or by inverse kinematics with which modes).
-    run, classify : dict
-        Raw, validated-on-use settings for ``track`` and ``classify``.
+    run, classify : Field
+        The raw ``run`` and ``classify`` blocks (validated on load like the rest).
+    track_settings : RunSettings
+        The validated ``run`` block (:func:`sccli.spec.run.run_settings`).
+    classify_options : dict
+        The validated ``classify`` block (:func:`sccli.spec.classify.classify_settings`):
+        ``tol``, ``near_tol`` and those given of ``direction``, ``max_arc``, ``step``.
     """
 
     name: str
@@ -54,7 +60,14 @@ class Scenario:
     run: Field
     classify: Field
     source: str
+    track_settings: RunSettings
+    classify_options: dict
     document: dict = field(repr=False, default_factory=dict)
+
+    @property
+    def tolerances(self) -> tuple[float, float]:
+        """``(tol, near_tol)`` of the ``classify`` block."""
+        return self.classify_options["tol"], self.classify_options["near_tol"]
 
 
 def known_scenarios() -> list[str]:
@@ -93,6 +106,7 @@ def build_scenario(f: Field, default_name: str = "scenario") -> Scenario:
     mechanism = build_mechanism(f["mechanism"])
     path = build_path(f["path"], mechanism)
     q0, note = build_start(f.get("start", {}), mechanism, path)
+    run, options = f.get("run", {}).mapping(), f.get("classify", {}).mapping()
     return Scenario(
         name=f.get("name", default_name).string(),
         description=f.get("description", "").string(),
@@ -100,9 +114,11 @@ def build_scenario(f: Field, default_name: str = "scenario") -> Scenario:
         path=path,
         q0=q0,
         start_note=note,
-        run=f.get("run", {}).mapping(),
-        classify=f.get("classify", {}).mapping(),
+        run=run,
+        classify=options,
         source=f.file,
+        track_settings=run_settings(run, mechanism.n),
+        classify_options=classify_settings(options),
         document=f.value,
     )
 
@@ -206,12 +222,3 @@ PATH_BUILDERS = {
     "arc": path_specs.build_arc,
     "spline": path_specs.build_spline,
 }
-
-
-def tolerances(f: Field) -> tuple[float, float]:
-    """``tol`` and ``near_tol`` from a ``classify`` block (defaults from :mod:`sccli.core.sc`)."""
-    tol = f.get("tol", sc.TOL).positive()
-    near = f.get("near_tol", sc.NEAR_TOL).positive()
-    if near < tol:
-        raise f["near_tol"].error(f"near_tol ({near:g}) must not be below tol ({tol:g})")
-    return tol, near
