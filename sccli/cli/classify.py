@@ -150,16 +150,6 @@ def _matches(event, wanted: set[str]) -> bool:
     return f"{prefix}{event.kind}" in wanted or f"{prefix}{event.relation}" in wanted
 
 
-def _tracking_direction(sc_) -> int:
-    """The way ``scp track`` first moves along ``s`` (sign of ``b nu_0`` at the start), so
-    that both commands list the events in the same order."""
-    from sccli.core import sc
-
-    run = sc_.track_settings
-    b = run.b(0.5 * run.duration)  # past any start ramp
-    return sc.s_direction(sc.linearize(sc_.mechanism, sc_.path, sc_.q0), b)
-
-
 def _settings(sc_, direction: str, tol, near_tol, max_arc) -> dict:
     """The scenario's ``classify:`` block, overridden by the command-line options."""
     from sccli.spec.classify import direction as read_direction
@@ -167,8 +157,6 @@ def _settings(sc_, direction: str, tol, near_tol, max_arc) -> dict:
     values = dict(sc_.classify_options)
     if direction:
         values["direction"] = read_direction(Field(direction, "--direction", _CLI))
-    elif "direction" not in values:
-        values["direction"] = _tracking_direction(sc_)
     for name, value in (("--tol", tol), ("--near-tol", near_tol), ("--max-arc", max_arc)):
         if value is not None:
             values[name[2:].replace("-", "_")] = Field(value, name, _CLI).positive()

@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
+from sccli.core import sc
 from sccli.core.paths import Line
 from sccli.mechanisms import Mechanism, Unreachable
 from sccli.spec import path_specs
@@ -48,7 +49,8 @@ class Scenario:
         The validated ``run`` block (:func:`sccli.spec.run.run_settings`).
     classify_options : dict
         The validated ``classify`` block (:func:`sccli.spec.classify.classify_settings`):
-        ``tol``, ``near_tol`` and those given of ``direction``, ``max_arc``, ``step``.
+        ``tol``, ``near_tol``, ``direction`` (the block's, else :func:`tracking_direction`)
+        and those given of ``max_arc`` and ``step``.
     """
 
     name: str
@@ -107,6 +109,9 @@ def build_scenario(f: Field, default_name: str = "scenario") -> Scenario:
     path = build_path(f["path"], mechanism)
     q0, note = build_start(f.get("start", {}), mechanism, path)
     run, options = f.get("run", {}).mapping(), f.get("classify", {}).mapping()
+    settings = run_settings(run, mechanism.n)
+    classify_options = classify_settings(options)
+    classify_options.setdefault("direction", tracking_direction(mechanism, path, q0, settings))
     return Scenario(
         name=f.get("name", default_name).string(),
         description=f.get("description", "").string(),
@@ -117,10 +122,17 @@ def build_scenario(f: Field, default_name: str = "scenario") -> Scenario:
         run=run,
         classify=options,
         source=f.file,
-        track_settings=run_settings(run, mechanism.n),
-        classify_options=classify_settings(options),
+        track_settings=settings,
+        classify_options=classify_options,
         document=f.value,
     )
+
+
+def tracking_direction(mechanism: Mechanism, path, q0: np.ndarray, run: RunSettings) -> int:
+    """The way ``scp track`` first moves along ``s`` (the sign of ``b nu_0`` at the start):
+    classify's default direction, so that both commands list the events in the same order."""
+    b = run.b(0.5 * run.duration)  # past any start ramp
+    return sc.s_direction(sc.linearize(mechanism, path, q0), b)
 
 
 def build_path(f: Field, mechanism: Mechanism):
