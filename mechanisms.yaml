@@ -8,6 +8,15 @@ five_bar_paper:
   platform: point2
   description: Planar five-bar of the paper, a = l = 1 m, m = 1.12 m
   source: Paper section 4 (eq. 11, Fig. 1) and section 6.1 (geometry)
+  # Simple documented values (the paper gives none): the five-bar stands in a vertical
+  # plane, gravity along -y; uniform 1 kg arms of 1 m (inertia about the motor axis
+  # m l^2 / 3), 0.5 kg rods, a 0.5 kg end point; direct drive.
+  dynamics:
+    source: simple documented values (uniform 1 kg arms, 0.5 kg rods, 0.5 kg end point)
+    gravity: [0.0, -9.81]
+    actuators: {inertia: 0.3333333333333333, mass: 1.0, centre: 0.5}
+    rods: {mass: 0.5}
+    platform: {mass: 0.5}
   legs:
     - {base: [1.0, 0.0], arm: 1.0, rod: 1.12}    # chain 1 at (+a_1, 0)
     - {base: [-1.0, 0.0], arm: 1.0, rod: 1.12}   # chain 2 at (-a_2, 0)
@@ -31,6 +40,15 @@ hexa_paper:
   platform: spatial_pose
   description: HEXA-type 6-RUS (DESIGN section 4 geometry, not the paper's own dimensions)
   source: DESIGN section 4 HEXA-type layout, used for the paper's section 6.2 example
+  # Plausible values (the HEXA's masses are not published in what we have): 0.3 kg
+  # aluminium arms (m l^2 / 3), 0.1 kg carbon rods, a 1 kg platform disc of radius 0.1 m,
+  # direct-drive motors with a 5e-5 kg m^2 rotor; gravity along -z.
+  dynamics:
+    source: plausible values (0.3 kg arms, 0.1 kg rods, 1 kg platform), not published ones
+    gravity: [0.0, 0.0, -9.81]
+    actuators: {inertia: 0.00576, mass: 0.3, centre: 0.12, rotor: 5.0e-5, gear: 1.0}
+    rods: {mass: 0.1}
+    platform: {mass: 1.0, inertia: [0.0025, 0.0025, 0.005]}
   legs:
     - {base: {r: 0.364, angle: 322deg}, axis: {r: 1, angle: 52deg}, zero: {r: 1, angle: 322deg}, arm: 0.24, rod: 0.56, attach: {r: 0.073, angle: 308deg}}
     - {base: {r: 0.364, angle: 338deg}, axis: {r: 1, angle: 68deg}, zero: {r: 1, angle: 338deg}, arm: 0.24, rod: 0.56, attach: {r: 0.073, angle: 352deg}}
@@ -53,6 +71,16 @@ delta_williams:
   platform: point3
   description: Delta robot (ABB FlexPicker IRB 360 dimensions, Williams 2015)
   source: R. L. Williams II, The Delta Parallel Robot - Kinematics Solutions (2015), example
+  # Plausible values for an IRB 360-sized Delta (ABB publishes the payload, 1 kg for the
+  # IRB 360-1/1130, not the link masses): 1 kg upper arms (m L^2 / 3), 0.4 kg per
+  # parallelogram, a 0.3 kg travelling plate, a 1.2e-4 kg m^2 rotor through a 20:1 gear;
+  # gravity along -z. The 1 kg payload is the scenario's (delta_line).
+  dynamics:
+    source: plausible values for an IRB 360-sized Delta (link masses are not published)
+    gravity: [0.0, 0.0, -9.81]
+    actuators: {inertia: 0.09152, mass: 1.0, centre: 0.262, rotor: 1.2e-4, gear: 20.0}
+    rods: {mass: 0.4}
+    platform: {mass: 0.3}
   legs:
     - {base: {r: 0.1636788013152589, angle: -90deg}, axis: {r: 1, angle: 0deg}, arm: 0.524, rod: 1.244, attach: {r: 0.02193931022920578, angle: -90deg}}
     - {base: {r: 0.1636788013152589, angle: 30deg}, axis: {r: 1, angle: 120deg}, arm: 0.524, rod: 1.244, attach: {r: 0.02193931022920578, angle: 30deg}}
@@ -68,6 +96,14 @@ stewart_6ups:
   platform: spatial_pose
   description: Stewart-Gough 6-UPS, symmetric example geometry (0.5 m / 0.3 m radii)
   source: symmetric example geometry
+  # Plausible values: 2 kg moving piston per leg, 3 kg per leg (half at the platform),
+  # a 10 kg platform disc of radius 0.3 m; gravity along -z.
+  dynamics:
+    source: plausible values (10 kg platform, 3 kg legs, 2 kg pistons)
+    gravity: [0.0, 0.0, -9.81]
+    actuators: {inertia: 2.0}
+    rods: {mass: 3.0}
+    platform: {mass: 10.0, inertia: [0.225, 0.225, 0.45]}
   legs:
     - {base: {r: 0.5, angle: -15deg}, attach: {r: 0.3, angle: -45deg}}
     - {base: {r: 0.5, angle: 15deg}, attach: {r: 0.3, angle: 45deg}}
@@ -83,6 +119,13 @@ rrr3_symmetric:
   platform: planar_pose
   description: Planar 3-RRR, symmetric example geometry (0.5 m base, 0.3 m links)
   source: symmetric example geometry
+  # Plausible values, horizontal plane (no gravity): 0.2 kg arms (m l^2 / 3), 0.1 kg
+  # rods, a 0.3 kg platform disc of radius 0.1 m.
+  dynamics:
+    source: plausible values (horizontal plane, 0.2 kg arms, 0.1 kg rods, 0.3 kg platform)
+    actuators: {inertia: 0.006, mass: 0.2, centre: 0.15}
+    rods: {mass: 0.1}
+    platform: {mass: 0.3, inertia: 0.0015}
   legs:
     - {base: {r: 0.5, angle: 90deg}, arm: 0.3, rod: 0.3, attach: {r: 0.1, angle: 90deg}}
     - {base: {r: 0.5, angle: 210deg}, arm: 0.3, rod: 0.3, attach: {r: 0.1, angle: 210deg}}
@@ -96,6 +139,13 @@ rpr3_symmetric:
   platform: planar_pose
   description: Planar 3-RPR, symmetric example geometry (0.5 m base, 0.1 m platform)
   source: symmetric example geometry
+  # Plausible values, horizontal plane (no gravity): 0.5 kg moving part per leg, 0.4 kg
+  # legs, a 0.3 kg platform disc of radius 0.1 m.
+  dynamics:
+    source: plausible values (horizontal plane, 0.5 kg pistons, 0.4 kg legs, 0.3 kg platform)
+    actuators: {inertia: 0.5}
+    rods: {mass: 0.4}
+    platform: {mass: 0.3, inertia: 0.0015}
   legs:
     - {base: {r: 0.5, angle: 90deg}, attach: {r: 0.1, angle: 30deg}}
     - {base: {r: 0.5, angle: 210deg}, attach: {r: 0.1, angle: 150deg}}

@@ -74,6 +74,36 @@ def _load(scenario: str, sets: list[str], **run):
     return sc_, sc_.track_settings, sc_.tolerances
 
 
+def torque_limits(text: str | None, n: int):
+    """``--max-torque``: one positive number or ``n`` of them; None when not given."""
+    if text is None:
+        return None
+    import numpy as np
+    import yaml
+
+    try:
+        value = yaml.safe_load(text)
+    except yaml.YAMLError:
+        value = text
+    values = value if isinstance(value, list) else [value]
+    ok = all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in values)
+    if not ok or len(values) not in (1, n) or not all(0 < x < math.inf for x in values):
+        raise SpecError(
+            f"--max-torque: expected a positive number or {n} of them (one per actuator),"
+            f" got {text!r}"
+        )
+    return np.broadcast_to(np.array(values, dtype=float), (n,))
+
+
+def check_dynamics(scenario) -> None:
+    """Torques need inertial data: the mechanism's ``dynamics`` or the scenario's ``payload``."""
+    if scenario.dynamics is None:
+        raise SpecError(
+            f"{scenario.source}: --dynamics (run.dynamics): mechanism {scenario.mechanism.name!r}"
+            " has no 'dynamics' block and the scenario no 'payload' block; give one of them"
+        )
+
+
 def _check_format(fmt: str) -> None:
     if fmt not in ("table", "json"):
         raise SpecError(f"--format: expected table or json, got {fmt!r}")
@@ -99,11 +129,24 @@ def track(
     plot: PlotOption = False,
     plot_format: PlotFormatOption = "png",
     sets: SetOption = None,
+    dynamics: Annotated[
+        bool, typer.Option("--dynamics", help="Also compute the motor torques (run.dynamics).")
+    ] = False,
+    max_torque: Annotated[
+        str,
+        typer.Option(
+            "--max-torque",
+            help="Exit 1 when an actuator's |tau| exceeds X (one number, or one per actuator"
+            " like [5,5]); implies --dynamics.",
+        ),
+    ] = None,
 ) -> None:
     """Simulate singularity-consistent tracking (paper eq. 19) and write its trajectory.
 
     Writes trajectory.csv and summary.json under --out (with --plot, also the figures)."""
     from sccli.motion.track import track as run_track
+    from sccli.report import torques as tor
+    from sccli.report.figures_torque import plot_torques
     from sccli.report.figures_track import plot_track
     from sccli.report.trajectory import track_summary, track_tables, write_track
 
@@ -115,6 +158,10 @@ def track(
         sc_, run, (tol, near) = _load(
             scenario, sets, duration=duration, b=b, gain=gain, rate=rate, integrator=integrator
         )
+        limits = torque_limits(max_torque, sc_.mechanism.n)
+        dynamics = dynamics or run.dynamics or limits is not None
+        if dynamics:
+            check_dynamics(sc_)
         folder = output_dir(out_dir or Path("scp-out") / sc_.name)
     progress = LazyProgress(f"tracking {sc_.name}")
     try:
@@ -122,20 +169,41 @@ def track(
     finally:
         progress.close()
     summary = track_summary(result, sc_, run)
+    torques = extra = None
+    if dynamics:
+        torques, verdicts, summary["dynamics"] = tor.compute(sc_, run, result, tol, near)
+        extra = (tor.torque_columns(sc_.mechanism.n), tor.torque_data(torques))
     try:
-        paths = write_track(folder, result, summary)
+        paths = write_track(folder, result, summary, extra)
         if plot:
             paths += [f.path for f in plot_track(sc_.mechanism, sc_.path, result, folder,
                                                  plot_format).values()]  # fmt: skip
+            if torques is not None:
+                paths.append(
+                    plot_torques(
+                        sc_.mechanism,
+                        sc_.path,
+                        result,
+                        torques,
+                        verdicts,
+                        folder / f"torques.{plot_format}",
+                        plot_format,
+                    ).path
+                )
     except OSError as e:
         fail(EXIT_COMPUTE, f"cannot write to {folder}: {e.strerror or e}")
     if fmt == "json":
         echo_raw(to_json(summary))
     else:
         out.print(track_tables(summary))
+        if torques is not None:
+            out.print(tor.torque_table(summary["dynamics"]))
+            out.print(tor.verdict_table(summary["dynamics"]))
         out.print(f"wrote {', '.join(map(str, paths))}")
     if not result.success:
         fail(EXIT_COMPUTE, f"tracking {result.status}: {result.message}")
+    if limits is not None and (why := tor.over_limit(summary["dynamics"], limits)):
+        fail(EXIT_CHECK, why)
     if max_error is not None and result.max_eta_after_transient > max_error:
         fail(
             EXIT_CHECK,

@@ -36,13 +36,15 @@ def csv_columns(n: int) -> list[str]:
     )
 
 
-def trajectory_csv(result) -> str:
-    """The CSV text of a :class:`~sccli.motion.track.TrackResult`."""
+def trajectory_csv(result, extra=None) -> str:
+    """The CSV text of a :class:`~sccli.motion.track.TrackResult`; ``extra``: more columns
+    as ``(names, data of shape (N, k))`` (the torques of ``--dynamics``)."""
     n = result.eta.shape[1]
-    data = np.column_stack([result.t, result.q, result.qdot, result.eta, result.nu, result.b])
+    names, more = extra or ([], np.zeros((len(result.t), 0)))
+    data = np.column_stack([result.t, result.q, result.qdot, result.eta, result.nu, result.b, more])
     buffer = io.StringIO()
-    np.savetxt(buffer, data, fmt="%.15g", delimiter=",", header=",".join(csv_columns(n)),
-               comments="")  # fmt: skip
+    np.savetxt(buffer, data, fmt="%.15g", delimiter=",",
+               header=",".join(csv_columns(n) + list(names)), comments="")  # fmt: skip
     return buffer.getvalue()
 
 
@@ -74,11 +76,11 @@ def track_summary(result, scenario, settings) -> dict:
     }
 
 
-def write_track(out: Path, result, summary: dict) -> list[Path]:
+def write_track(out: Path, result, summary: dict, extra=None) -> list[Path]:
     """Write ``trajectory.csv`` and ``summary.json`` into ``out`` as one set; returns the paths."""
     out = Path(out)
     paths = [out / "trajectory.csv", out / "summary.json"]
-    write_set({paths[0]: trajectory_csv(result), paths[1]: to_json(summary)})
+    write_set({paths[0]: trajectory_csv(result, extra), paths[1]: to_json(summary)})
     return paths
 
 

@@ -10,6 +10,7 @@ path:
 start:
   s: 0.0
   modes: [1, 1, 1]
+payload: {mass: 1.0}   # the IRB 360-1/1130 rated payload (ABB)
 run:
   duration: 10.0
   b: 1.0

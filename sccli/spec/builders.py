@@ -40,7 +40,7 @@ PLATFORMS = {
     "spatial_pose": SpatialPosePlatform(),
 }
 
-_COMMON = ("type", "description", "source", "platform", "legs", "params")
+_COMMON = ("type", "description", "source", "platform", "legs", "params", "dynamics")
 #: Leg dimension of each platform.
 _DIM = {"point2": 2, "point3": 3, "planar_pose": 2, "spatial_pose": 3}
 

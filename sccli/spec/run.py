@@ -13,6 +13,7 @@ Format (every key optional)::
       transient: 3.0          # s: |eta| after this time is the tracking error
       rtol: 1.0e-10           # adaptive integrator only
       atol: 1.0e-12
+      dynamics: false         # also compute the motor torques (needs inertial data)
 """
 
 from __future__ import annotations
@@ -35,6 +36,7 @@ _KEYS = (
     "transient",
     "rtol",
     "atol",
+    "dynamics",
 )
 _B_KEYS = ("profile", "value", "ramp", "sign")
 
@@ -50,6 +52,7 @@ DEFAULTS = {
     "normalize": False,
     "rtol": 1e-10,
     "atol": 1e-12,
+    "dynamics": False,
 }
 
 
@@ -77,6 +80,7 @@ class RunSettings:
     transient: float
     rtol: float
     atol: float
+    dynamics: bool = False
 
     @property
     def step(self) -> float:
@@ -128,6 +132,7 @@ def run_settings(f: Field, n: int) -> RunSettings:
         transient=transient,
         rtol=get("rtol").positive(),
         atol=get("atol").positive(),
+        dynamics=get("dynamics").boolean(),
     )
 
 

@@ -9,6 +9,7 @@ Scenario format (YAML; angles in radians, or strings like ``135deg``, ``3pi/4``)
     start: {theta: [-90deg, -90deg], s: 0}   # or {modes: [-1, 1]}: inverse kinematics
     run: {duration: 14, b: 1, gain: 10, rate: 1000, integrator: rk4}
     classify: {tol: 1.0e-6, near_tol: 0.1, direction: +1, max_arc: 100}
+    payload: {mass: 1.0, wrench: {force: [0, -5]}}   # optional, see sccli.spec.dynamics
 """
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ from sccli.core.paths import Line
 from sccli.mechanisms import Mechanism, Unreachable
 from sccli.spec import path_specs
 from sccli.spec.classify import classify_settings
+from sccli.spec.dynamics import build_dynamics, mechanism_block
 from sccli.spec.fields import Field, SpecError
 from sccli.spec.library import build_mechanism, library_entry
 from sccli.spec.overrides import apply_overrides
@@ -30,7 +32,7 @@ from sccli.spec.run import RunSettings, run_settings
 from sccli.spec.yamlio import read_yaml
 
 SCENARIO_DIR = Path(__file__).resolve().parent.parent / "scenarios"
-_TOP = ("name", "description", "mechanism", "path", "start", "run", "classify")
+_TOP = ("name", "description", "mechanism", "path", "start", "run", "classify", "payload")
 
 
 @dataclass(frozen=True)
@@ -65,6 +67,7 @@ class Scenario:
     track_settings: RunSettings
     classify_options: dict
     document: dict = field(repr=False, default_factory=dict)
+    dynamics: object = None  #: the lumped inertial model (sccli.spec.dynamics), or None
 
     @property
     def tolerances(self) -> tuple[float, float]:
@@ -112,6 +115,8 @@ def build_scenario(f: Field, default_name: str = "scenario") -> Scenario:
     settings = run_settings(run, mechanism.n)
     classify_options = classify_settings(options)
     classify_options.setdefault("direction", tracking_direction(mechanism, path, q0, settings))
+    payload = f["payload"] if f.has("payload") else None
+    dynamics = build_dynamics(mechanism_block(f["mechanism"]), payload, mechanism)
     return Scenario(
         name=f.get("name", default_name).string(),
         description=f.get("description", "").string(),
@@ -125,6 +130,7 @@ def build_scenario(f: Field, default_name: str = "scenario") -> Scenario:
         track_settings=settings,
         classify_options=classify_options,
         document=f.value,
+        dynamics=dynamics,
     )
 
 

@@ -1,0 +1,45 @@
+"""The torque figure of ``scp track --dynamics --plot``: ``s(t)`` above the actuator efforts.
+
+Efforts are drawn on a symmetric-log axis (linear within the run's median ``|tau|``), so
+that the bounded efforts through S1 and the growth near a platform singularity show on one
+figure; every event and every platform-singularity verdict is marked.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from sccli.report import style
+from sccli.report.figures_track import _mark_times, _save
+from sccli.report.torques import unit
+
+
+def verdict_events(verdicts) -> list[dict]:
+    """Verdicts as the event dicts :func:`sccli.report.figures_track._mark_times` draws."""
+    out = []
+    for v in verdicts:
+        near = v.label.startswith("near-")
+        out.append({"t": v.t, "kind": v.label.removeprefix("near-"), "near": near, "chains": []})
+    return out
+
+
+def plot_torques(mechanism, path, run, torques, verdicts, out, fmt=None, title=None):
+    """``s(t)`` and ``tau_i(t)`` with the events marked; returns a figure record."""
+    t, s, tau = np.asarray(run.t), np.asarray(run.q)[:, 0], torques.tau
+    fig, axes = style.new_figure(2, 1, size=(8.0, 6.0), sharex=True)
+    axes = axes[:, 0]
+    axes[0].plot(t, s, color=style.OKABE_ITO["black"])
+    axes[0].set_ylabel("s (m)")
+    for i in range(tau.shape[1]):
+        axes[1].plot(t, tau[:, i], label=f"tau_{i + 1}", lw=1.0)
+    finite = np.abs(tau[np.isfinite(tau)])
+    linear = float(np.median(finite)) if finite.size and np.median(finite) > 0 else 1.0
+    axes[1].set_yscale("symlog", linthresh=linear)
+    axes[1].set_ylabel(f"tau_i ({unit(mechanism)}), symlog")
+    axes[1].axhline(0.0, color=style.GREY, lw=0.8)
+    axes[1].legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7)
+    marked = _mark_times(list(axes), verdict_events(verdicts))
+    axes[-1].set_xlabel("t (s)")
+    axes[0].set_title(title or style.title(mechanism, path, "actuator efforts"), fontsize=9)
+    fig.tight_layout()
+    return _save(fig, out, fmt, marked)
