@@ -146,7 +146,7 @@ class LumpedModel:
 
 
 def build_model(mechanism, actuators: Actuators, bodies, gravity, wrench=None) -> LumpedModel:
-    """Combine the platform ``bodies`` with the rods' platform shares into a :class:`LumpedModel`."""
+    """A :class:`LumpedModel`: the platform ``bodies`` and the rods' platform shares, combined."""
     share = actuators.rod_mass * (1.0 - _elbow_share(mechanism))
     ends = [Body.point(m, a) for m, a in zip(share, mechanism.attach, strict=True)]
     wrench = wrench or ExternalWrench.zero(mechanism.platform.dof)

@@ -281,7 +281,7 @@ def flow_acceleration(mechanism, path, run, t, q, qdot) -> np.ndarray:
 
 
 def jacobian_rate(mechanism, path, lin: sc.Linearization, qdot):
-    """``(d j_s/dt, d d_theta/dt)`` along ``qdot`` at ``lin.q``, shapes ``(N, n)`` and ``(N, n)``."""
+    """``(d j_s/dt, d d_theta/dt)`` along ``qdot`` at ``lin.q``, each of shape ``(N, n)``."""
     q = lin.q
     s, sdot = q[:, 0], qdot[:, 0]
     twist = lin.tangent * sdot[:, None]

@@ -79,7 +79,7 @@ def solve_chain(A: np.ndarray, w: np.ndarray) -> np.ndarray:
 
 def efforts(mechanism, model: lm.LumpedModel, lin: sc.Linearization, pose, xi, xi_rate, thetadot,
             thetaddot):  # fmt: skip
-    """``(tau, lambda, platform state)`` at ``lin`` (pose ``pose``) moving with ``xi``, ``thetadot``.
+    """``(tau, lambda, platform state)`` at ``lin`` (pose ``pose``), moving with ``xi``.
 
     Shapes: ``pose`` ``(..., pose_size)``, ``xi`` and ``xi_rate`` ``(..., dof)``, ``thetadot``
     and ``thetaddot`` ``(..., n)``.

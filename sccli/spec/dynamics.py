@@ -41,6 +41,8 @@ _BODY = ("mass", "centre", "inertia")
 _ACTUATORS = ("inertia", "mass", "centre", "rotor", "gear")
 _PAYLOAD = _BODY + ("wrench",)
 _WRENCH = ("s", "force", "moment")
+#: Leg models with a lumped inertial model.
+MODELLED = ("planar_rotary_rod", "spatial_rotary_rod", "prismatic")
 #: Gear ratio when none is given.
 DEFAULT_GEAR = 1.0
 
@@ -56,8 +58,7 @@ def build_dynamics(block: Field | None, payload: Field | None, mechanism):
     """The :class:`~sccli.dynamics.model.LumpedModel`, or None when neither block is given."""
     if block is None and payload is None:
         return None
-    if not mechanism.diagonal or mechanism.kind not in ("planar_rotary_rod",
-                                                        "spatial_rotary_rod", "prismatic"):  # fmt: skip
+    if not mechanism.diagonal or mechanism.kind not in MODELLED:
         where = block if block is not None else payload
         raise where.error(f"torques are not modelled for mechanism type {mechanism.kind!r}")
     block = block if block is not None else Field({}, "dynamics", "<none>")
