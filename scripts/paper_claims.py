@@ -78,7 +78,8 @@ def five_bar_rows(ex: Example) -> list[tuple[str, str, str]]:
     """(paper statement, measured by the tool, verdict) for section 6.1."""
     tr, evs = ex.track, events(ex)
     eta0 = ex.mechanism.eta(ex.path.gamma(ex.scenario.q0[0]), ex.scenario.q0[1:])
-    t_back, d_back = tr.closest_return()
+    back = tr.closest_return()
+    t_back, d_back = back.t, back.distance
     rev = reversals(tr.t, tr.qdot[:, 0])
     s1 = [e for e in evs if e["kind"] == "S1"]
     s2 = [e for e in evs if e["kind"] == "S2"]

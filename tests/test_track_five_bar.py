@@ -87,7 +87,8 @@ def test_comes_near_s2(paper_run):
 
 def test_full_cycle_returns_close_to_the_start(paper_run):
     s_, r = paper_run
-    t_back, dist = r.closest_return()
+    back = r.closest_return()
+    t_back, dist = back.t, back.distance
     assert 12.0 < t_back < 14.0  # one cycle of the closed curve (measured: about 13.5 s)
     assert dist < 0.01  # the start itself is 0.0022 off the manifold
     far = np.linalg.norm(r.q - r.q[0], axis=1).max()

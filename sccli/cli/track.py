@@ -136,12 +136,17 @@ def track(
         out.print(f"wrote {', '.join(map(str, paths))}")
     if not result.success:
         fail(EXIT_COMPUTE, f"tracking {result.status}: {result.message}")
-    if max_error is not None and result.max_eta_after_transient > max_error:
-        fail(
-            EXIT_CHECK,
-            f"max |eta| after the transient ({run.transient:g} s) is"
-            f" {result.max_eta_after_transient:.3g} > --max-error {max_error:g}",
-        )
+    if max_error is not None:
+        after = result.max_eta_after_transient
+        if after is None:
+            fail(EXIT_CHECK, f"--max-error cannot be checked: {result.after_transient_reason}"
+                             " (lower run.transient)")  # fmt: skip
+        if after > max_error:
+            fail(
+                EXIT_CHECK,
+                f"max |eta| after the transient ({run.transient:g} s) is"
+                f" {after:.3g} > --max-error {max_error:g}",
+            )
 
 
 def compare(

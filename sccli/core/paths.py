@@ -3,7 +3,9 @@
 ``s`` is a geometric parameter, not time. Every path gives ``gamma(s)`` (a pose,
 shape ``(..., pose_size)``) and ``tangent(s)`` (the twist per unit ``s``, shape
 ``(..., dof)``), accepts ``s`` as a scalar or an array (a leading batch axis), and
-has an ``s_range`` (``(-inf, inf)`` when unbounded).
+has an ``s_range`` (``(-inf, inf)`` when unbounded) and a ``period`` in ``s`` (``inf``
+unless the path is closed: ``gamma(s + period) = gamma(s)`` for a full circle or a closed
+spline, with the orientation repeating too).
 
 Pose and twist conventions are those of :mod:`sccli.mechanisms.platforms`: a pose is
 the position followed by the orientation coordinates (none; ``phi``; a rotation
@@ -54,6 +56,7 @@ class Line:
     s_range: tuple[float, float] = (-np.inf, np.inf)
 
     kind = "line"
+    period = np.inf
 
     def gamma(self, s) -> np.ndarray:
         return self.start + np.multiply.outer(s, self.direction)
@@ -81,6 +84,7 @@ class LinePosition:
 
     start: np.ndarray
     direction: np.ndarray
+    period = np.inf
 
     def value(self, s):
         return self.start + np.multiply.outer(s, self.direction)
@@ -111,6 +115,11 @@ class ArcPosition:
             d = d - (d @ self.axis) * self.axis
         return float(np.linalg.norm(d))
 
+    @property
+    def period(self) -> float:
+        """One full turn: ``2 pi`` times the radius."""
+        return 2 * np.pi * self.radius
+
     def _turn(self, s):
         a = np.asarray(s, dtype=float) / self.radius
         d = self.start - self.center
@@ -137,16 +146,23 @@ class ArcPosition:
 
 @dataclass(frozen=True)
 class SplinePosition:
-    """Cubic spline (not-a-knot) through waypoints at chord-length knots ``s_k``."""
+    """Cubic spline through waypoints at chord-length knots ``s_k``: not-a-knot, or
+    periodic when ``closed`` (the last waypoint repeats the first; ``s`` wraps around)."""
 
     knots: np.ndarray
     points: np.ndarray
+    closed: bool = False
     _spline: object = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
         from scipy.interpolate import CubicSpline
 
-        object.__setattr__(self, "_spline", CubicSpline(self.knots, self.points, axis=0))
+        bc = "periodic" if self.closed else "not-a-knot"
+        object.__setattr__(self, "_spline", CubicSpline(self.knots, self.points, 0, bc))
+
+    @property
+    def period(self) -> float:
+        return float(self.knots[-1] - self.knots[0]) if self.closed else np.inf
 
     def value(self, s):
         return self._spline(s)
@@ -155,7 +171,8 @@ class SplinePosition:
         return self._spline(s, 1)
 
     def describe(self) -> str:
-        return f"spline through {len(self.knots)} waypoints"
+        closed = "closed " if self.closed else ""
+        return f"{closed}spline through {len(self.knots)} waypoints"
 
 
 # -- orientation curves: value(s) (..., k), rate(s) (..., k_twist) ---------------------
@@ -222,10 +239,12 @@ class RotvecLinear:
 
 @dataclass(frozen=True)
 class SplineOrientation:
-    """Spline of orientations through waypoints: ``phi`` (cubic) or rotations (scipy)."""
+    """Spline of orientations through waypoints: ``phi`` (cubic; periodic when ``closed``)
+    or rotations (scipy's rotation spline, never closed)."""
 
     knots: np.ndarray
     values: np.ndarray
+    closed: bool = False
     _spline: object = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
@@ -233,7 +252,8 @@ class SplineOrientation:
         from scipy.spatial.transform import Rotation, RotationSpline
 
         if self.values.shape[-1] == 1:
-            made = CubicSpline(self.knots, self.values, axis=0)
+            bc = "periodic" if self.closed else "not-a-knot"
+            made = CubicSpline(self.knots, self.values, 0, bc)
         else:
             made = RotationSpline(self.knots, Rotation.from_rotvec(self.values))
         object.__setattr__(self, "_spline", made)
@@ -278,6 +298,26 @@ class PosePath:
         parts = [self.position.describe(), self.orientation.describe()]
         return ", ".join(p for p in parts if p)
 
+    @property
+    def period(self) -> float:
+        """The smallest ``P > 0`` with ``gamma(s + P) = gamma(s)``, or ``inf``.
+
+        A closed position curve repeats after its own period ``P0``; the pose repeats after
+        the first multiple ``k P0`` (``k <= MAX_TURNS``) over which the orientation returns.
+        """
+        base = getattr(self.position, "period", np.inf)
+        if not np.isfinite(base):
+            return np.inf
+        o = self.orientation
+        if isinstance(o, ConstantOrientation) or (isinstance(o, SplineOrientation) and o.closed):
+            return base
+        if isinstance(o, AxisTurn):
+            turns = float(np.linalg.norm(o.omega)) * base / (2 * np.pi)  # per position period
+            for k in range(1, MAX_TURNS + 1):
+                if abs(k * turns - round(k * turns)) <= 1e-9 * max(1.0, k * turns):
+                    return k * base
+        return np.inf
+
 
 def pose_line(start, direction, orientation, s_range=(-np.inf, np.inf)) -> PosePath:
     """A straight line in position (unit ``direction``) with an orientation curve."""
@@ -289,16 +329,26 @@ def arc(center, start, orientation, axis=None, s_range=(-np.inf, np.inf)) -> Pos
     return PosePath("arc", ArcPosition(center, start, axis), orientation, s_range)
 
 
-def spline(knots, positions, orientations, s_range=None) -> PosePath:
-    """A smooth spline through waypoint poses at knots ``s_k`` (strictly increasing)."""
-    orient = (
-        SplineOrientation(knots, orientations)
-        if orientations.shape[-1]
-        else ConstantOrientation(np.zeros(0))
-    )
-    rng = s_range or (float(knots[0]), float(knots[-1]))
-    return PosePath("spline", SplinePosition(knots, positions), orient, rng)
+def spline(knots, positions, orientations, s_range=None, closed=False) -> PosePath:
+    """A smooth spline through waypoint poses at knots ``s_k`` (strictly increasing).
 
+    ``closed``: the last waypoint repeats the first; the spline is periodic, ``s`` is
+    unbounded unless ``s_range`` is given, and spatial orientations must be constant.
+    """
+    if not orientations.shape[-1]:
+        orient = ConstantOrientation(np.zeros(0))
+    elif closed and np.allclose(orientations, orientations[0], rtol=0, atol=1e-12):
+        orient = ConstantOrientation(orientations[0])
+    else:
+        orient = SplineOrientation(knots, orientations, closed)
+    ends = (-np.inf, np.inf) if closed else (float(knots[0]), float(knots[-1]))
+    rng = s_range or ends
+    return PosePath("spline", SplinePosition(knots, positions, closed), orient, rng)
+
+
+#: Largest number of position periods over which a turning orientation must return
+#: for a closed position curve to make a closed path.
+MAX_TURNS = 12
 
 #: Path types by the name used in scenario files (``line`` is :class:`Line` on point
 #: platforms and :func:`pose_line` on pose platforms).

@@ -37,9 +37,10 @@ class Termination:
 
 
 def periods(curve: Curve) -> np.ndarray:
-    """Period of each scaled coordinate (``inf`` for ``s``; ``2 pi c_i`` for angles)."""
+    """Period of each scaled coordinate: the path's period in ``s`` (``inf`` unless it is
+    closed), ``2 pi c_i`` for angles, ``inf`` for other actuators."""
     per = 2 * np.pi * curve.scale if curve.mechanism.periodic else np.full_like(curve.scale, np.inf)
-    per[0] = np.inf
+    per[0] = getattr(curve.path, "period", np.inf) * curve.scale[0]
     return per
 
 

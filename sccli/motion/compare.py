@@ -87,11 +87,17 @@ def assess(r: TrackResult, limits: Limits, first_s, sign: int) -> dict:
         "status": r.status,
         "max_joint_speed": max(float(np.nanmax(speeds)), float(peak)),
         "max_eta": r.max_eta,
-        "max_eta_after_transient": r.max_eta_after_transient if r.t[-1] >= r.transient else None,
+        "max_eta_after_transient": r.max_eta_after_transient,
         "passed_first_singular_point": bool(reached and failure is None),
         "failure": None,
     }
-    if failure is not None:
+    if row["max_eta_after_transient"] is None:
+        row["max_eta_after_transient_reason"] = r.after_transient_reason
+    if failure is None:
+        row["failure_reason"] = (
+            "none: no joint speed limit exceeded, no integration failure or stall, path kept"
+        )
+    else:
         kind, t, detail = failure
         s = float(np.interp(t, r.t, r.q[:, 0]))
         row["failure"] = {"kind": kind, "t": float(t), "s": s, "detail": detail}

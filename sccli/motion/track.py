@@ -8,7 +8,9 @@ samples it at the control rate, finds the singular points passed
 
 * ``completed`` - the run reached its duration;
 * ``stalled`` - it met a Type B point (S3/S4, ``nu = 0``), where ``qdot = b nu`` has a
-  stationary point; the trajectory ends there;
+  stationary point; the trajectory ends there, and the point itself is located as
+  ``classify`` locates it (Gauss-Newton on ``[eta; nu] = 0`` from the last sample) and
+  classified there, so both commands name it alike;
 * ``failed`` - the integration could not go on (non-finite state, ``s`` left the
   path's ``s_range``); ``message`` says why and where.
 """
@@ -21,6 +23,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from sccli.core import sc
+from sccli.core.text import vector
+from sccli.curve.events import polish_type_b
+from sccli.curve.trace import Curve
 from sccli.motion.controller import sc_field, sc_rate
 from sccli.motion.integrate import INTEGRATORS
 from sccli.motion.kernels import point_kernel
@@ -50,6 +55,11 @@ class TrackResult:
         ``|eta|`` from this time on is the tracking error.
     extra : dict
         Method-specific facts (e.g. a baseline's failure).
+    periods : ndarray, shape (n+1,) or None
+        Period of each coordinate of ``q`` (the path's period in ``s``, ``2 pi`` for angles,
+        ``inf`` otherwise); ``None``: none is periodic.
+    stall : StallPoint or None
+        Where a ``stalled`` run stopped: the located Type B point.
     """
 
     method: str
@@ -64,6 +74,8 @@ class TrackResult:
     events: list[Passage]
     transient: float
     extra: dict = field(default_factory=dict)
+    periods: np.ndarray | None = None
+    stall: StallPoint | None = None
 
     @property
     def success(self) -> bool:
@@ -79,10 +91,21 @@ class TrackResult:
         return float(self.eta_norm.max())
 
     @property
-    def max_eta_after_transient(self) -> float:
-        """Max ``|eta|`` for ``t >= transient`` (the last sample if the run was shorter)."""
+    def max_eta_after_transient(self) -> float | None:
+        """Max ``|eta|`` for ``t >= transient``; None if the run ended before (see
+        :attr:`after_transient_reason`)."""
         after = self.t >= self.transient
-        return float(self.eta_norm[after].max()) if after.any() else float(self.eta_norm[-1])
+        return float(self.eta_norm[after].max()) if after.any() else None
+
+    @property
+    def after_transient_reason(self) -> str:
+        """Why :attr:`max_eta_after_transient` is None (empty when it is a number)."""
+        if self.t[-1] >= self.transient:
+            return ""
+        return (
+            f"the run ended at t = {self.t[-1]:.4g} s ({self.status}), before the"
+            f" {self.transient:g} s transient was over"
+        )
 
     @property
     def final_eta(self) -> float:
@@ -93,14 +116,88 @@ class TrackResult:
         """Max ``|thetadot_i|`` over samples and chains (rad/s for rotary actuators)."""
         return float(np.abs(self.qdot[:, 1:]).max())
 
-    def closest_return(self) -> tuple[float, float]:
-        """``(t, |q(t) - q(0)|)`` at the closest approach to the start after the transient."""
-        after = np.flatnonzero(self.t >= self.transient)
-        if not len(after):
-            return float("nan"), float("nan")
-        dist = np.linalg.norm(self.q[after] - self.q[0], axis=1)
-        k = int(np.argmin(dist))
-        return float(self.t[after[k]]), float(dist[k])
+    def closest_return(self) -> Return:
+        """The closest return to the start after the transient (:func:`closest_return`)."""
+        return closest_return(self.t, self.q, self.transient, self.periods)
+
+
+@dataclass(frozen=True)
+class StallPoint:
+    """The Type B point a stalled run approaches: ``q`` (shape ``(n+1,)``) and its class."""
+
+    q: np.ndarray
+    point: sc.PointClass
+
+    def to_dict(self) -> dict:
+        p = self.point
+        return {
+            "kind": p.kind,
+            "label": p.label,
+            "relation": p.relation,
+            "near": p.near,
+            "s": float(self.q[0]),
+            "theta": self.q[1:].tolist(),
+            "chains": list(p.chains),
+            "measure": p.measure,
+        }
+
+
+@dataclass(frozen=True)
+class Return:
+    """The closest return of a run to its start: ``t`` and ``distance``, or both None and
+    ``reason`` saying why there is none."""
+
+    t: float | None
+    distance: float | None
+    reason: str = ""
+
+    def to_dict(self) -> dict:
+        if self.t is None:
+            return {"t": None, "distance": None, "reason": self.reason}
+        return {"t": self.t, "distance": self.distance}
+
+
+def wrapped(dq: np.ndarray, periods: np.ndarray | None) -> np.ndarray:
+    """Differences ``dq`` (shape ``(..., n+1)``) with each periodic coordinate taken modulo
+    its period into ``[-P/2, P/2)``."""
+    if periods is None:
+        return dq
+    per = np.asarray(periods, dtype=float)
+    finite = np.isfinite(per)
+    out = np.array(dq, dtype=float)
+    out[..., finite] -= per[finite] * np.round(out[..., finite] / per[finite])
+    return out
+
+
+def closest_return(t, q, transient: float, periods=None) -> Return:
+    """The closest approach of ``q(t)`` to ``q(0)`` after ``transient``.
+
+    Distances are Euclidean in ``(s, theta)`` with periodic coordinates (angles of rotary
+    actuators, ``s`` on a closed path) compared modulo their period. A return is an interior
+    local minimum of the distance after the transient; of several the smallest. A distance
+    smallest at the edge of the window (the run moves away for good, or was still
+    approaching when it ended) is no return.
+    """
+    after = np.flatnonzero(t >= transient)
+    if not len(after):
+        return Return(None, None, f"the run ended at t = {t[-1]:.4g} s, before the transient")
+    dist = np.linalg.norm(wrapped(q[after] - q[0], periods), axis=1)
+    inner = np.flatnonzero((dist[1:-1] < dist[:-2]) & (dist[1:-1] <= dist[2:])) + 1
+    if not len(inner):
+        return Return(
+            None,
+            None,
+            f"no return: after t = {t[after[0]]:.4g} s the distance to the start has no"
+            " local minimum (the run does not come back towards its start)",
+        )
+    k = int(inner[np.argmin(dist[inner])])
+    return Return(float(t[after[k]]), float(dist[k]))
+
+
+def periods_of(mechanism, path) -> np.ndarray:
+    """Period of each augmented coordinate: the path's in ``s``, ``2 pi`` for angles."""
+    theta = 2 * np.pi if mechanism.periodic else np.inf
+    return np.array([getattr(path, "period", np.inf)] + [theta] * mechanism.n)
 
 
 def track(mechanism, path, q0, run, tol=sc.TOL, near_tol=sc.NEAR_TOL, progress=None, fast=True):
@@ -136,21 +233,35 @@ def track(mechanism, path, q0, run, tol=sc.TOL, near_tol=sc.NEAR_TOL, progress=N
         message += FAILED_HINT
     lin = sc.linearize(mechanism, path, q)
     k = _stall(lin, tol, near_tol)
+    stall = None
     if k is not None:
         t, q = t[: k + 1], q[: k + 1]
         lin = sc.linearize(mechanism, path, q)
-        point = sc.classify_point(sc.linearize(mechanism, path, q[-1]), tol, near_tol)
+        stall = stall_point(mechanism, path, q[-1], tol, near_tol)
         status = "stalled"
+        p = stall.point
         message = (
-            f"stalled at a Type B point ({point.label}, chains {list(point.chains)}) at"
-            f" t = {t[-1]:.6g} s, s = {q[-1, 0]:.6g}: nu -> 0, qdot = b nu has a stationary point"
+            f"stalled at a Type B point ({p.label}, chains {list(p.chains)}) at"
+            f" s = {stall.q[0]:.6g}, theta = {vector(stall.q[1:])}, approached by"
+            f" t = {t[-1]:.6g} s: nu -> 0, qdot = b nu has a stationary point"
         )
     b = np.array([run.b(float(x)) for x in t])
     qdot = _record_rate(lin, b, run.gain, run.normalize)
     events = find_passages(mechanism, path, t, q, qdot, tol, near_tol)
     return TrackResult(
-        "SC", t, q, qdot, lin.eta, lin.nu(), b, status, message, events, run.transient
-    )
+        "SC", t, q, qdot, lin.eta, lin.nu(), b, status, message, events, run.transient,
+        periods=periods_of(mechanism, path), stall=stall,
+    )  # fmt: skip
+
+
+def stall_point(mechanism, path, q_end, tol, near_tol) -> StallPoint:
+    """The Type B point a run stalled towards, located from its last sample ``q_end`` as
+    ``classify`` locates one (:func:`sccli.curve.events.polish_type_b`) and classified at
+    the located point; the last sample itself if the refinement does not converge."""
+    curve = Curve(mechanism, path, q_end)
+    u = polish_type_b(curve, curve.to_u(q_end), reach=0.1 * curve.length, iters=30)
+    q = curve.to_q(u)
+    return StallPoint(q, sc.classify_point(sc.linearize(mechanism, path, q), tol, near_tol))
 
 
 #: Added to the message of a run whose integration broke down.

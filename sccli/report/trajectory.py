@@ -47,9 +47,17 @@ def trajectory_csv(result) -> str:
 
 
 def track_summary(result, scenario, settings) -> dict:
-    """The ``summary.json`` object."""
-    t_back, d_back = result.closest_return()
-    return {
+    """The ``summary.json`` object. Every null carries its reason in the same object."""
+    eta = {
+        "initial": float(result.eta_norm[0]),
+        "max": result.max_eta,
+        "max_after_transient": result.max_eta_after_transient,
+        "final": result.final_eta,
+        "transient": result.transient,
+    }
+    if eta["max_after_transient"] is None:
+        eta["max_after_transient_reason"] = result.after_transient_reason
+    summary = {
         "schema": TRACK_SCHEMA,
         "scenario": scenario.name,
         "mechanism": scenario.mechanism.name,
@@ -61,17 +69,14 @@ def track_summary(result, scenario, settings) -> dict:
         "samples": len(result.t),
         "t_end": float(result.t[-1]),
         "events": [e.to_dict() for e in result.events],
-        "eta": {
-            "initial": float(result.eta_norm[0]),
-            "max": result.max_eta,
-            "max_after_transient": result.max_eta_after_transient,
-            "final": result.final_eta,
-            "transient": result.transient,
-        },
+        "eta": eta,
         "max_joint_speed": result.max_joint_speed,
         "max_sdot": float(np.abs(result.qdot[:, 0]).max()),
-        "closest_return_to_start": {"t": t_back, "distance": d_back},
+        "closest_return_to_start": result.closest_return().to_dict(),
     }
+    if result.stall is not None:
+        summary["stall"] = result.stall.to_dict()
+    return summary
 
 
 def write_track(out: Path, result, summary: dict) -> list[Path]:
@@ -99,12 +104,18 @@ def track_tables(summary: dict):
     head.add_row("integrator", f"{s['integrator']} at {s['rate']:g} Hz")
     head.add_row("b(t)", escape(s["b"]))
     head.add_row("|eta| initial / max", f"{eta['initial']:.3g} / {eta['max']:.3g}")
-    head.add_row(f"max |eta| after {eta['transient']:g} s", f"{eta['max_after_transient']:.3g}")
+    after = eta["max_after_transient"]
+    head.add_row(
+        f"max |eta| after {eta['transient']:g} s",
+        f"{after:.3g}" if after is not None else f"none: {eta['max_after_transient_reason']}",
+    )
     head.add_row("final |eta|", f"{eta['final']:.3g}")
     head.add_row("max |thetadot|", f"{summary['max_joint_speed']:.4g}")
     head.add_row("max |sdot|", f"{summary['max_sdot']:.4g}")
     back = summary["closest_return_to_start"]
-    if back["t"] is not None and np.isfinite(back["t"]):
+    if back["t"] is None:
+        head.add_row("closest return to start", escape(back["reason"]))
+    else:
         head.add_row(
             "closest return to start", f"t = {back['t']:.4g} s, |dq| = {back['distance']:.3g}"
         )
@@ -126,7 +137,7 @@ def track_tables(summary: dict):
 
 def compare_dict(comparison, scenario) -> dict:
     law, lim = comparison.law, comparison.limits
-    return {
+    data = {
         "schema": COMPARE_SCHEMA,
         "scenario": scenario.name,
         "first_singular_s": comparison.first_s,
@@ -139,6 +150,9 @@ def compare_dict(comparison, scenario) -> dict:
         },
         "methods": comparison.rows,
     }
+    if comparison.first_s is None:
+        data["first_singular_s_reason"] = "the SC run passed no S1 point"
+    return data
 
 
 SHORT = {"joint speed limit exceeded": "speed limit", "integration failure": "integration"}

@@ -10,11 +10,14 @@ Poses are written as in :mod:`sccli.mechanisms.platforms`: position, then orient
            orientation: {axis: [0, 0, 1], rate: 2.0}}                    # rad per unit s
     path: {type: arc, center: [0, 0, -0.7], start: [0.1, 0, -0.7, 0, 0, 0], axis: [0, 0, 1]}
     path: {type: spline, waypoints: [[...], [...], [...]]}               # >= 3 poses
+    path: {type: spline, waypoints: [A, B, C, A]}           # closed: the last repeats the first
 
 ``direction`` is the position direction (normalised); on a point platform a ``line`` is
 the foundation's :class:`~sccli.core.paths.Line` (``angle`` for planar lines). ``s`` is
 arc length of the position along lines and arcs, and the chord length between
-waypoints (``|dp|`` plus ``L`` times the turn angle) along a spline.
+waypoints (``|dp|`` plus ``L`` times the turn angle) along a spline. A spline whose last
+waypoint repeats the first is closed: periodic, with ``s`` unbounded (period: the total chord
+length) unless ``s_range`` is given; a full-circle arc is periodic too (period ``2 pi r``).
 """
 
 from __future__ import annotations
@@ -91,7 +94,20 @@ def build_spline(f: Field, mechanism):
             raise points[i + 1].error(f"waypoint {i + 2} repeats waypoint {i + 1}")
     knots = np.concatenate([[0.0], np.cumsum(steps)])
     rng = _s_range(f) if f.has("s_range") else None
-    return paths.spline(knots, poses[:, :k], poses[:, k:], rng)
+    closed = bool(np.linalg.norm(poses[-1] - poses[0]) <= 1e-9 * scale)
+    if closed:
+        if len(points) < 4:
+            raise f["waypoints"].error(
+                "a closed spline (last waypoint = first) needs at least 3 distinct waypoints"
+            )
+        poses[-1] = poses[0]  # a periodic spline needs the end values equal exactly
+        turning = not np.allclose(poses[:, k:], poses[0, k:], rtol=0, atol=1e-12)
+        if platform.orientation_size == 3 and turning:
+            raise points[-1].error(
+                "a closed spline of spatial poses must keep a constant orientation (a periodic"
+                " rotation spline is not supported); use equal orientations or end elsewhere"
+            )
+    return paths.spline(knots, poses[:, :k], poses[:, k:], rng, closed)
 
 
 def _orientation(f: Field, platform, start: np.ndarray):
