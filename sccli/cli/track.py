@@ -204,12 +204,17 @@ def track(
         fail(EXIT_COMPUTE, f"tracking {result.status}: {result.message}")
     if limits is not None and (why := tor.over_limit(summary["dynamics"], limits)):
         fail(EXIT_CHECK, why)
-    if max_error is not None and result.max_eta_after_transient > max_error:
-        fail(
-            EXIT_CHECK,
-            f"max |eta| after the transient ({run.transient:g} s) is"
-            f" {result.max_eta_after_transient:.3g} > --max-error {max_error:g}",
-        )
+    if max_error is not None:
+        after = result.max_eta_after_transient
+        if after is None:
+            fail(EXIT_CHECK, f"--max-error cannot be checked: {result.after_transient_reason}"
+                             " (lower run.transient)")  # fmt: skip
+        if after > max_error:
+            fail(
+                EXIT_CHECK,
+                f"max |eta| after the transient ({run.transient:g} s) is"
+                f" {after:.3g} > --max-error {max_error:g}",
+            )
 
 
 def compare(
