@@ -30,6 +30,9 @@ from sccli.core import sc
 from sccli.dynamics import model as lm
 from sccli.dynamics.rates import flow_acceleration, tangent_rate
 
+#: Relative residual below which an exactly singular ``A^T lambda = -w`` counts as consistent.
+CONSISTENT = 1e-9
+
 
 @dataclass(frozen=True)
 class Torques:
@@ -65,16 +68,25 @@ class Torques:
 
 
 def solve_chain(A: np.ndarray, w: np.ndarray) -> np.ndarray:
-    """``lambda`` with ``A^T lambda = -w``, shape ``(..., n)``; least squares where singular."""
+    """``lambda`` with ``A^T lambda = -w``, shape ``(..., n)``.
+
+    Where ``A`` is exactly singular (LAPACK finds a zero pivot) the minimum-norm solution is
+    returned when the system is consistent (the wrench is balanced along the singular
+    direction; the multipliers are then not unique) and ``inf`` when it is not: no finite
+    effort holds the load there.
+    """
     At = np.swapaxes(A, -1, -2)
     try:
         return np.linalg.solve(At, -w[..., None])[..., 0]
     except np.linalg.LinAlgError:
-        flat_A, flat_w = At.reshape(-1, *At.shape[-2:]), w.reshape(-1, w.shape[-1])
-        out = np.empty_like(flat_w)
-        for k in range(len(flat_w)):
-            out[k] = np.linalg.lstsq(flat_A[k], -flat_w[k], rcond=None)[0]
-        return out.reshape(w.shape[:-1] + (A.shape[-2],))
+        pass
+    flat_A, flat_w = At.reshape(-1, *At.shape[-2:]), w.reshape(-1, w.shape[-1])
+    out = np.empty((len(flat_w), A.shape[-2]))
+    for k in range(len(flat_w)):
+        lam = np.linalg.lstsq(flat_A[k], -flat_w[k], rcond=None)[0]
+        miss = np.linalg.norm(flat_A[k] @ lam + flat_w[k])
+        out[k] = lam if miss <= CONSISTENT * max(np.linalg.norm(flat_w[k]), 1e-300) else np.inf
+    return out.reshape(w.shape[:-1] + (A.shape[-2],))
 
 
 def efforts(mechanism, model: lm.LumpedModel, lin: sc.Linearization, pose, xi, xi_rate, thetadot,

@@ -74,6 +74,7 @@ class Verdict:
     feasible: bool
     text: str
     bands: dict = field(default_factory=dict)
+    short: str = ""
 
     def to_dict(self) -> dict:
         return {
@@ -86,6 +87,7 @@ class Verdict:
             "bands": {f"{k:g}": v for k, v in self.bands.items()},
             "feasible": self.feasible,
             "verdict": self.text,
+            "short": self.short,
         }
 
 
@@ -149,7 +151,8 @@ def judge(mechanism, path, model, run, t: float, q, label: str, tol=sc.TOL) -> V
     if kind not in PLATFORM_KINDS:
         text = (f"{label}: D_p phi regular (platform measure {sigma:.3g}); the torques stay"
                 f" bounded, max |tau| = {peak:.4g}")  # fmt: skip
-        return Verdict(t, label, tau, sigma, None, None, bool(np.isfinite(peak)), text)
+        ok = bool(np.isfinite(peak))
+        return Verdict(t, label, tau, sigma, None, None, ok, text, short="bounded")
     norm = float(np.linalg.norm(w_net))
     consistency = abs(float(v @ w_net)) / norm if norm > 0 else 0.0
     growth = peak * sigma
@@ -173,7 +176,11 @@ def judge(mechanism, path, model, run, t: float, q, label: str, tol=sc.TOL) -> V
                 f" (max |tau| = {peak:.4g} = {growth:.3g} / {sigma:.3g}); consistency"
                 f" |v.w|/|w| = {consistency:.3g}")  # fmt: skip
     feasible = bool(np.isfinite(peak)) and (balanced or not exact)
-    return Verdict(t, label, tau, sigma, consistency, growth, feasible, text, bands)
+    if exact:
+        short = "feasible: wrench balanced" if balanced else "unbounded: wrench not balanced"
+    else:
+        short = f"grows like {growth:.3g} / measure"
+    return Verdict(t, label, tau, sigma, consistency, growth, feasible, text, bands, short)
 
 
 def verdicts(

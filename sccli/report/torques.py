@@ -118,12 +118,13 @@ def torque_table(dynamics: dict) -> Table:
 
 
 def verdict_table(dynamics: dict) -> Table:
-    table = Table(title="what each passage demands", title_justify="left")
+    table = Table(title="what each passage demands (summary.json: dynamics.events)",
+                  title_justify="left")  # fmt: skip
     for col in ("t (s)", "event", "max |tau|", "platform measure", "feasible", "verdict"):
         table.add_column(col, justify="right" if col != "verdict" else "left", overflow="fold")
     for e in dynamics["events"]:
         table.add_row(f"{e['t']:.6f}", e["label"], f"{max(abs(x) for x in e['tau']):.4g}",
                       f"{e['platform_measure']:.3g}",
                       "[green]yes[/]" if e["feasible"] else "[red]no[/]",
-                      escape(e["verdict"]))  # fmt: skip
+                      escape(e["short"]))  # fmt: skip
     return table
