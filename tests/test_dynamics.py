@@ -85,12 +85,23 @@ def test_quintic_profile_rate_against_central_differences():
 
 
 ROT = np.array([0.3, -0.2, 0.5])
+TURN_Z = paths.AxisTurn(ROT, np.array([0, 0, 1.0]))
+KNOTS = np.array([0.0, 0.1, 0.25, 0.4])
+WAY = np.array([[0, 0, 0], [0.1, 0, 0.02], [0.2, 0.1, 0], [0.3, 0.1, 0.1]], float)
+TURNS = np.array([[0, 0, 0], [0.1, 0, 0.2], [0.2, 0.3, 0.1], [0, 0.2, 0.4]], float)
 CURVES = {
-    "arc planar": paths.arc(np.zeros(2), np.array([0.3, 0.1]), paths.AxisTurn(np.array([0.2]), np.array([0.7]))),
-    "arc spatial": paths.arc(np.zeros(3), np.array([0.2, 0.1, 0.3]), paths.AxisTurn(ROT, np.array([0, 0, 1.0])), axis=np.array([0.0, 0.6, 0.8])),
-    "spline spatial": paths.spline(np.array([0.0, 0.1, 0.25, 0.4]), np.array([[0, 0, 0], [0.1, 0, 0.02], [0.2, 0.1, 0], [0.3, 0.1, 0.1]], float), np.array([[0, 0, 0], [0.1, 0, 0.2], [0.2, 0.3, 0.1], [0, 0.2, 0.4]], float)),
-    "rotvec linear": paths.pose_line(np.zeros(3), np.array([1.0, 0, 0]), paths.RotvecLinear(ROT, np.array([0.4, 0.9, -0.3]))),
-}  # fmt: skip
+    "arc planar": paths.arc(
+        np.zeros(2), np.array([0.3, 0.1]), paths.AxisTurn(np.array([0.2]), np.array([0.7]))
+    ),
+    "arc spatial": paths.arc(
+        np.zeros(3), np.array([0.2, 0.1, 0.3]), TURN_Z, axis=np.array([0.0, 0.6, 0.8])
+    ),
+    "spline spatial": paths.spline(KNOTS, WAY, TURNS),
+    "spline planar": paths.spline(KNOTS, WAY[:, :2], TURNS[:, :1]),
+    "rotvec linear": paths.pose_line(
+        np.zeros(3), np.array([1.0, 0, 0]), paths.RotvecLinear(ROT, np.array([0.4, 0.9, -0.3]))
+    ),
+}
 
 
 @pytest.mark.parametrize("name", CURVES)
