@@ -38,8 +38,9 @@ CONSISTENT = 1e-6
 BANDS = (1e-1, 1e-2, 1e-3)
 #: Event kinds judged by the platform measure.
 PLATFORM_KINDS = ("S2", "P")
-#: Two platform minima closer than this (s) are one.
-GAP = 1e-6
+#: A platform minimum within this fraction of the run's duration of an S2 / P event is that
+#: event (the two measures reach their minima at slightly different times).
+BESIDE = 1e-2
 
 
 @dataclass(frozen=True)
@@ -189,8 +190,9 @@ def verdicts(
     """A :class:`Verdict` for every event of ``result`` and every platform minimum beside them."""
     out = [judge(mechanism, path, model, run, e.t, e.q, e.point.label, tol) for e in result.events]
     taken = [e.t for e in result.events if e.point.kind in PLATFORM_KINDS]
+    window = BESIDE * float(result.t[-1] - result.t[0])
     for t, q in platform_minima(mechanism, path, result.t, result.q, result.qdot, near_tol):
-        if all(abs(t - x) > GAP for x in taken):
+        if all(abs(t - x) > window for x in taken):
             lin = sc.linearize(mechanism, path, q)
             label = "P" if float(platform_measure(lin)[0]) < tol else "near-P"
             out.append(judge(mechanism, path, model, run, t, q, label, tol))

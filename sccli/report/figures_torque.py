@@ -1,8 +1,10 @@
 """The torque figure of ``scp track --dynamics --plot``: ``s(t)`` above the actuator efforts.
 
-Efforts are drawn on a symmetric-log axis (linear within the run's median ``|tau|``), so
-that the bounded efforts through S1 and the growth near a platform singularity show on one
-figure; every event and every platform-singularity verdict is marked.
+When the peak exceeds :data:`SPREAD` times the median ``|tau|`` the efforts are drawn on a
+symmetric-log axis (linear within the median), so that the bounded efforts through S1 and
+the growth near a platform singularity show on one figure (the curves bend where they cross
+into the linear band: a property of the axis, not of the torques); every event and every
+platform-singularity verdict is marked.
 """
 
 from __future__ import annotations
@@ -12,6 +14,9 @@ import numpy as np
 from sccli.report import style
 from sccli.report.figures_track import _mark_times, _save
 from sccli.report.torques import unit
+
+#: Peak over median ``|tau|`` above which the effort axis is symmetric-log.
+SPREAD = 100.0
 
 
 def verdict_events(verdicts) -> list[dict]:
@@ -34,8 +39,10 @@ def plot_torques(mechanism, path, run, torques, verdicts, out, fmt=None, title=N
         axes[1].plot(t, tau[:, i], label=f"tau_{i + 1}", lw=1.0)
     finite = np.abs(tau[np.isfinite(tau)])
     linear = float(np.median(finite)) if finite.size and np.median(finite) > 0 else 1.0
-    axes[1].set_yscale("symlog", linthresh=linear)
-    axes[1].set_ylabel(f"tau_i ({unit(mechanism)}), symlog")
+    wide = finite.size and finite.max() > SPREAD * linear
+    if wide:
+        axes[1].set_yscale("symlog", linthresh=linear)
+    axes[1].set_ylabel(f"tau_i ({unit(mechanism)})" + (", symlog" if wide else ""))
     axes[1].axhline(0.0, color=style.GREY, lw=0.8)
     axes[1].legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7)
     marked = _mark_times(list(axes), verdict_events(verdicts))
