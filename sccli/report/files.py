@@ -66,13 +66,23 @@ def _umask() -> int:
 
 
 def to_json(data) -> str:
-    """JSON text with numpy values converted and non-finite numbers as null."""
+    """JSON text with numpy values converted and non-finite numbers as null.
+
+    Every null carries its reason in the same object: a ``KEY_reason`` (or ``reason``) beside
+    it, set by whoever made the value None; a non-finite number nobody explained gets
+    ``KEY_reason: "not a finite number (nan)"``.
+    """
     return json.dumps(_plain(data), indent=2) + "\n"
 
 
 def _plain(x):
     if isinstance(x, dict):
-        return {str(k): _plain(v) for k, v in x.items()}
+        out = {str(k): _plain(v) for k, v in x.items()}
+        for k, v in x.items():
+            unexplained = f"{k}_reason" not in out and "reason" not in out
+            if unexplained and isinstance(v, (float, np.floating)) and not np.isfinite(v):
+                out[f"{k}_reason"] = f"not a finite number ({float(v)})"
+        return out
     if isinstance(x, (list, tuple)):
         return [_plain(v) for v in x]
     if isinstance(x, np.ndarray):
