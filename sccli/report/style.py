@@ -57,7 +57,11 @@ _RC = {
     "lines.linewidth": 1.4,
     "figure.dpi": DPI,
     "savefig.dpi": DPI,
+    "svg.hashsalt": "sccli",  # fixed ids in SVG files: the same figure gives the same bytes
 }
+
+#: Metadata that would make two renderings of one figure differ (creation dates) is left out.
+REPRODUCIBLE = {"svg": {"Date": None}, "pdf": {"CreationDate": None, "ModDate": None}}
 
 
 def pyplot():
@@ -154,14 +158,15 @@ def plot_format(path: Path, fmt: str | None = None) -> str:
 def save_figure(fig, path, fmt: str | None = None) -> Path:
     """Render ``fig`` to ``path`` atomically (temp file + rename) and close it.
 
-    The figure is rendered to memory first, so a failure never leaves a partial file.
+    The figure is rendered to memory first, so a failure never leaves a partial file; no
+    date is embedded, so the same figure always gives the same bytes.
     """
     plt = pyplot()
     path = Path(path)
     fmt = plot_format(path, fmt)
     buffer = io.BytesIO()
     try:
-        fig.savefig(buffer, format=fmt, dpi=DPI)
+        fig.savefig(buffer, format=fmt, dpi=DPI, metadata=REPRODUCIBLE.get(fmt))
     finally:
         plt.close(fig)
     write_bytes_atomic(path, buffer.getvalue())
