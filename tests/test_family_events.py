@@ -40,7 +40,7 @@ def reach_roots(s, lo, hi, samples=4001):
     for i in range(s.mechanism.n):
         g = gaps[:, i]
         for k in np.flatnonzero(np.sign(g[:-1]) * np.sign(g[1:]) < 0):
-            x = brentq(lambda y: s.mechanism.reach_gap(s.path.gamma(y))[i], grid[k],
+            x = brentq(lambda y, i=i: s.mechanism.reach_gap(s.path.gamma(y))[i], grid[k],
                        grid[k + 1], xtol=1e-14)  # fmt: skip
             roots.append((x, i + 1))
     return sorted(roots)
