@@ -64,6 +64,7 @@ def test_s1_events_are_the_reach_boundaries_along_the_path(name):
 
 def fd_jacobian(s, q, h=1e-6):
     """The augmented Jacobian by central differences of ``eta(gamma(s), theta)``."""
+
     def eta(x):
         return s.mechanism.eta(s.path.gamma(x[0]), x[1:])
 
