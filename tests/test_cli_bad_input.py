@@ -67,6 +67,19 @@ def test_an_unusable_output_folder_is_refused_before_computing(tmp_path, command
     assert blocker.read_text() == "keep me"
 
 
+@pytest.mark.parametrize(
+    "command",
+    [["classify", "five_bar_paper", "--out"], ["track", "five_bar_paper", "--out"]],
+)
+def test_the_guard_catches_a_computation_when_the_folder_is_fine(tmp_path, command, monkeypatch):
+    """The control for the test above: the same patch, a usable folder, so the computation
+    starts and the guard fires. Without it the test above could pass with a dead patch."""
+    monkeypatch.setattr("sccli.motion.track.track", _must_not_run)
+    monkeypatch.setattr("sccli.curve.classify.classify", _must_not_run)
+    r = run(*command, tmp_path / "fine")
+    assert isinstance(r.exception, AssertionError) and "the computation ran" in str(r.exception)
+
+
 @pytest.mark.parametrize("command", [["map", "five_bar_paper"], ["animate", "five_bar_paper"]])
 def test_an_output_file_that_is_a_folder_is_refused(tmp_path, command):
     folder = tmp_path / ("x.gif" if command[0] == "animate" else "x.png")

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import json
+import os
+import stat
 import subprocess
 import sys
 from pathlib import Path
@@ -232,7 +234,9 @@ def test_atomic_write_leaves_no_partial_file_and_usual_permissions(tmp_path, mon
     target = tmp_path / "out" / "a.csv"
     write_atomic(target, "t,s\n0,0\n")
     assert target.read_text() == "t,s\n0,0\n"
-    assert target.stat().st_mode & 0o644 == 0o644
+    mask = os.umask(0)
+    os.umask(mask)
+    assert stat.S_IMODE(target.stat().st_mode) == 0o666 & ~mask
 
     def interrupted(*args):
         raise KeyboardInterrupt

@@ -9,6 +9,9 @@ the plotted curve.
 
 from __future__ import annotations
 
+import re
+import xml.etree.ElementTree as ET
+
 import matplotlib.image as mpimg
 import numpy as np
 import pytest
@@ -17,6 +20,7 @@ from typer.testing import CliRunner
 from sccli.cli import app
 from sccli.motion.track import track
 from sccli.report import figures_track as ft
+from sccli.report.style import DPI
 from sccli.spec import load_scenario
 
 FAST = {"five_bar_paper": ["run.rate=200"], "hexa_paper": ["run.rate=200", "run.duration=4"]}
@@ -84,13 +88,30 @@ def test_joint_curves_refuse_spatial_mechanisms(tmp_path, hexa):
         ft.plot_joint_curves(sc_.mechanism, sc_.path, result, tmp_path / "c.png")
 
 
-@pytest.mark.parametrize(("fmt", "magic"), [("svg", b"<?xml"), ("pdf", b"%PDF")])
-def test_plot_track_formats(tmp_path, five, fmt, magic):
+def page_size_pt(path):
+    """The drawing's size in points, read from the SVG root or the PDF's MediaBox."""
+    data = path.read_bytes()
+    if path.suffix == ".svg":
+        root = ET.fromstring(data)
+        assert root.tag.endswith("svg")
+        return tuple(float(root.get(k).removesuffix("pt")) for k in ("width", "height"))
+    (box,) = re.findall(rb"/MediaBox \[\s*0 0 ([\d.]+) ([\d.]+)\s*\]", data)
+    return tuple(float(v) for v in box)
+
+
+@pytest.mark.parametrize("fmt", ["svg", "pdf"])
+def test_plot_track_formats(tmp_path, five, fmt):
     sc_, result = five
     made = ft.plot_track(sc_.mechanism, sc_.path, result, tmp_path, fmt)
     assert set(made) == {"joint_curves", "frames", "errors", "histories"}
     for fig in made.values():
-        assert fig.path.suffix == f".{fmt}" and fig.path.read_bytes().lstrip().startswith(magic)
+        assert fig.path.suffix == f".{fmt}"
+        # the vector drawing has the size the function reports (pixels at its dpi)
+        width, height = page_size_pt(fig.path)
+        assert width == pytest.approx(fig.size[0] * 72 / DPI, abs=0.5)
+        assert height == pytest.approx(fig.size[1] * 72 / DPI, abs=0.5)
+        if fmt == "svg":  # every marked event is drawn: one marker path per event at least
+            assert fig.path.read_text().count("<path") >= len(fig.events)
 
 
 def test_plot_track_skips_joint_curves_for_hexa(tmp_path, hexa):

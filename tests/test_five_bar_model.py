@@ -10,7 +10,11 @@ from sccli.core.paths import line_from_angle
 from sccli.mechanisms import Unreachable
 from tests.conftest import A, L, M, five_bar
 
-RNG = np.random.default_rng(20261213)
+
+def draws(test: str, k: int = 0) -> np.random.Generator:
+    """Random draws of one test case, seeded by the test's name and index, so that a case
+    draws the same numbers whichever tests run before it."""
+    return np.random.default_rng([20261213, sum(map(ord, test)), k])
 
 
 def central(f, x, h=1e-6):
@@ -31,11 +35,12 @@ def rel_err(a, b):
 @pytest.mark.parametrize("k", range(100))
 def test_derivatives_match_central_differences(paper_five_bar, k):
     mech = paper_five_bar
-    p = RNG.uniform(-2.5, 2.5, 2)
-    theta = RNG.uniform(-np.pi, np.pi, 2)
-    angle = RNG.uniform(0, 2 * np.pi)
+    rng = draws("derivatives", k)
+    p = rng.uniform(-2.5, 2.5, 2)
+    theta = rng.uniform(-np.pi, np.pi, 2)
+    angle = rng.uniform(0, 2 * np.pi)
     path = line_from_angle(p, angle)
-    s = RNG.uniform(-1, 1)
+    s = rng.uniform(-1, 1)
     q = np.concatenate([[s], theta])
     lin = sc.linearize(mech, path, q)
     eta_q = lambda qq: mech.eta(path.gamma(qq[0]), qq[1:])  # noqa: E731
@@ -61,9 +66,10 @@ def closed_forms(q, path_angle, p_init, a=A, arm=L):
 def test_paper_closed_forms_up_to_sign(k):
     """eq. 11-12 sign here; eq. 13 and 15 are the negatives; eq. 16 is identical."""
     mech = five_bar()
-    p_init = RNG.uniform(-1, 1, 2) + [0, -1.5]
-    g = RNG.uniform(0, 2 * np.pi)
-    q = np.concatenate([RNG.uniform(-1, 1, 1), RNG.uniform(-np.pi, np.pi, 2)])
+    rng = draws("closed forms", k)
+    p_init = rng.uniform(-1, 1, 2) + [0, -1.5]
+    g = rng.uniform(0, 2 * np.pi)
+    q = np.concatenate([rng.uniform(-1, 1, 1), rng.uniform(-np.pi, np.pi, 2)])
     lin = sc.linearize(mech, line_from_angle(p_init, g), q)
     d_s, d_th, nu = closed_forms(q, g, p_init)
     np.testing.assert_allclose(lin.j_s, -d_s, atol=1e-12)
@@ -79,8 +85,9 @@ def test_paper_start_error(paper_five_bar, paper_line):
 
 def test_inverse_kinematics_round_trip_every_mode(paper_five_bar):
     mech = paper_five_bar
+    rng = draws("inverse kinematics")
     for _ in range(200):
-        p = RNG.uniform(-2, 2, 2)
+        p = rng.uniform(-2, 2, 2)
         for modes in ([1, 1], [1, -1], [-1, 1], [-1, -1]):
             try:
                 theta = mech.inverse(p, modes)

@@ -31,6 +31,20 @@ def arm_rod_in_axis_plane(mechanism, path, q, chain):
     return abs(np.dot(np.cross(e, rod), legs.axis[chain])) / np.linalg.norm(rod)
 
 
+def fd_augmented_jacobian(scenario, q, h=1e-7):
+    """``d eta / d (s, theta)`` by central differences of the mechanism's ``eta``."""
+
+    def eta(x):
+        return scenario.mechanism.eta(scenario.path.gamma(x[0]), x[1:])
+
+    cols = []
+    for j in range(len(q)):
+        e = np.zeros(len(q))
+        e[j] = h
+        cols.append((eta(q + e) - eta(q - e)) / (2 * h))
+    return np.stack(cols, axis=1)
+
+
 def test_classify_meets_only_s1_each_on_one_chain(hexa):
     result = classify(hexa.mechanism, hexa.path, hexa.q0)
     assert result.closed and result.events
@@ -52,8 +66,16 @@ def test_track_passes_only_s1_with_small_error_and_realistic_speeds(hexa, hexa_r
     assert passages and all(e.point.kind == "S1" and not e.point.near for e in passages)
     after = r.t > r.transient
     assert np.abs(r.eta[after]).max() < 1e-9
-    speed = np.abs(r.qdot[:, 1:]).max()
-    assert 0.3 < speed < 10.0  # "realistic joint velocities": of order 1 rad/s with b = 3e6
+    # the fastest joint moves at b |nu_i| (eq. 8: on the curve the feedback term is nil), with
+    # nu computed independently: the unit null vector of a finite-difference augmented
+    # Jacobian (SVD) scaled by |nu| = sqrt(det(J J^T)) (Cauchy-Binet on eq. 9's cofactors)
+    k = int(np.argmax(np.abs(r.qdot[:, 1:]).max(axis=1)))
+    assert r.t[k] > r.transient
+    J = fd_augmented_jacobian(hexa, r.q[k])
+    direction = np.linalg.svd(J)[2][-1]
+    nu = np.sqrt(np.linalg.det(J @ J.T)) * direction
+    nu *= np.sign(nu @ r.qdot[k])
+    np.testing.assert_allclose(r.qdot[k], abs(r.b[k]) * nu, rtol=1e-5, atol=1e-9)
     for e in passages:
         chain = e.point.chains[0] - 1
         others = np.delete(e.qdot[1:], chain)
