@@ -41,7 +41,8 @@ DURATION = 7.0  # s: past the S2 passage and the paper run's two platform singul
 
 
 def scenario(angle: float, duration: float = DURATION):
-    return load_scenario("five_bar_paper", [f"path.angle={float(angle)!r}deg", f"run.duration={duration}"])
+    sets = [f"path.angle={float(angle)!r}deg", f"run.duration={duration}"]
+    return load_scenario("five_bar_paper", sets)
 
 
 def run(angle: float, duration: float = DURATION):
@@ -80,7 +81,8 @@ def row(angle: float, offset: float) -> str:
 HEAD = (
     "| offset from the exact-S2 line (deg) | S2 measure | platform measure sigma_p |"
     " max abs tau at the passage (N m) | K = max abs tau * sigma_p (N m) |"
-    " consistency abs(v.w)/abs(w) | peak abs tau of the run (N m) | exact P elsewhere on the run |\n"
+    " consistency abs(v.w)/abs(w) | peak abs tau of the run (N m) |"
+    " exact P elsewhere on the run |\n"
     "|---:|---:|---:|---:|---:|---:|---:|---:|"
 )
 
