@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from sccli.core import sc
+from sccli.curve.classify import Settings, classify
 from sccli.motion.track import track
 from sccli.spec import load_scenario
 
@@ -89,7 +90,13 @@ def test_full_cycle_returns_close_to_the_start(paper_run):
     s_, r = paper_run
     back = r.closest_return()
     t_back, dist = back.t, back.distance
-    assert 12.0 < t_back < 14.0  # one cycle of the closed curve (measured: about 13.5 s)
+    # one cycle of the closed curve, independently: the period of qdot = b nu along
+    # classify's finely traced curve, T = (1/b) sum |dq| / |nu(q)| (midpoint rule)
+    opts = {**s_.classify_options, "step": 0.01}
+    q = classify(s_.mechanism, s_.path, s_.q0, Settings(**opts)).curve.q
+    nu = sc.linearize(s_.mechanism, s_.path, 0.5 * (q[1:] + q[:-1])).nu()
+    period = np.sum(np.linalg.norm(np.diff(q, axis=0), axis=1) / np.linalg.norm(nu, axis=1))
+    assert t_back == pytest.approx(period / 1.0, abs=0.01)  # b = 1
     assert dist < 0.01  # the start itself is 0.0022 off the manifold
     far = np.linalg.norm(r.q - r.q[0], axis=1).max()
     assert far > 1.0  # it went somewhere in between
