@@ -118,3 +118,13 @@ def test_bad_inertial_data_names_the_field(tmp_path):
     for dynamics, payload, field in cases:
         r = run("track", inline_scenario(tmp_path, dynamics, payload), "--out", tmp_path / "o")
         assert r.exit_code == 2 and field in " ".join(r.output.split()), (field, r.output)
+
+
+def test_a_stalled_run_still_gets_its_torques(tmp_path):
+    # the Type B stall of test_track_cli: eq. 19 has no unique rate at the stationary point
+    sets = ["path={type: line, start: [0.8, -0.12], angle: 0}", "start={modes: [1, 1]}"]
+    args = [a for s in sets for a in ("--set", s)]
+    r = run("track", "five_bar_paper", "--duration", "10", *args, "--dynamics", "--out", tmp_path)
+    assert r.exit_code == 3 and "stalled" in r.output and "Traceback" not in r.output
+    head, data = read_csv(tmp_path / "trajectory.csv")
+    assert "tau_2" in head and np.isfinite(data[:-1, head.index("tau_2")]).all()

@@ -198,7 +198,8 @@ def track(
         out.print(track_tables(summary))
         if torques is not None:
             out.print(tor.torque_table(summary["dynamics"]))
-            out.print(tor.verdict_table(summary["dynamics"]))
+            if summary["dynamics"]["events"]:
+                out.print(tor.verdict_table(summary["dynamics"]))
         out.print(f"wrote {', '.join(map(str, paths))}")
     if not result.success:
         fail(EXIT_COMPUTE, f"tracking {result.status}: {result.message}")

@@ -15,6 +15,8 @@ tangent ``dgamma'/ds`` (:func:`tangent_rate`).
 
 from __future__ import annotations
 
+import contextlib
+
 import numpy as np
 
 from sccli.core import paths, sc
@@ -242,6 +244,18 @@ def _null_diagonal(js, d):
     return np.stack(out, axis=-1)
 
 
+def _solve_rows(A, rhs):
+    """``A x = rhs`` per sample; NaN where ``A`` is singular (``nu = 0``: a stalled run's end)."""
+    try:
+        return np.linalg.solve(A, rhs[..., None])[..., 0]
+    except np.linalg.LinAlgError:
+        out = np.full(rhs.shape, np.nan, dtype=np.result_type(A, rhs))
+        for k in np.ndindex(rhs.shape[:-1]):
+            with contextlib.suppress(np.linalg.LinAlgError):
+                out[k] = np.linalg.solve(A[k], rhs[k])
+        return out
+
+
 def _field(js, d, eta, b, gain, normalize):
     """Eq. 19 for diagonal ``J_theta`` on (complex) arrays, like :func:`controller.sc_rate`."""
     n = d.shape[-1]
@@ -249,7 +263,7 @@ def _field(js, d, eta, b, gain, normalize):
     nu = _null_diagonal(js, d)
     A = np.concatenate([J, nu[..., None, :]], axis=-2)
     rhs = np.concatenate([gain * eta, np.zeros_like(eta[..., :1])], axis=-1)
-    x = np.linalg.solve(A, rhs[..., None])[..., 0]
+    x = _solve_rows(A, rhs)
     scale = b / np.sqrt(np.sum(nu * nu, axis=-1)) if normalize else b
     return -x + scale[..., None] * nu
 

@@ -60,7 +60,12 @@ def dynamics_summary(mechanism, path, result, torques, verdicts) -> dict:
     span = float(t[-1] - t[0]) or 1.0
     peaks = []
     for i in range(tau.shape[1]):
-        k = int(np.nanargmax(np.abs(tau[:, i])))
+        finite = np.isfinite(tau[:, i])
+        if not finite.any():  # e.g. a run that stalled at its first sample
+            peaks.append({"actuator": i + 1, "value": None, "t": None, "s": None, "pose": None,
+                          "event": None})  # fmt: skip
+            continue
+        k = int(np.argmax(np.where(finite, np.abs(tau[:, i]), -1.0)))
         near = [e for e in verdicts if abs(e.t - t[k]) <= NEAR_EVENT * span]
         peaks.append({
             "actuator": i + 1,
@@ -74,8 +79,8 @@ def dynamics_summary(mechanism, path, result, torques, verdicts) -> dict:
         "unit": unit(mechanism),
         "sign": "motor effort on the arm, positive along increasing theta_i",
         "peak": peaks,
-        "rms": np.sqrt(np.mean(tau**2, axis=0)).tolist(),
-        "peak_static": np.abs(torques.static).max(axis=0).tolist(),
+        "rms": np.sqrt(np.nanmean(tau**2, axis=0)).tolist(),
+        "peak_static": np.nanmax(np.abs(torques.static), axis=0).tolist(),
         "energy_balance": energy_balance(torques),
         "events": [v.to_dict() for v in verdicts],
     }
@@ -95,7 +100,7 @@ def compute(scenario, run, result, tol, near_tol):
 def over_limit(dynamics: dict, limits: np.ndarray) -> str | None:
     """The first actuator whose peak exceeds its limit, as a message; None when all hold."""
     for peak, limit in zip(dynamics["peak"], limits, strict=True):
-        if abs(peak["value"]) > limit:
+        if peak["value"] is not None and abs(peak["value"]) > limit:
             where = f" at {peak['event']}" if peak["event"] else ""
             return (
                 f"actuator {peak['actuator']} needs |tau| = {abs(peak['value']):.4g}"
@@ -112,6 +117,9 @@ def torque_table(dynamics: dict) -> Table:
     for col in ("actuator", "peak", "at t (s)", "event", "RMS", "peak static"):
         table.add_column(col, justify="right")
     for p, rms, st in zip(dynamics["peak"], dynamics["rms"], dynamics["peak_static"], strict=True):
+        if p["value"] is None:
+            table.add_row(str(p["actuator"]), "-", "-", "-", "-", "-")
+            continue
         table.add_row(str(p["actuator"]), f"{p['value']:.4g}", f"{p['t']:.4f}",
                       escape(p["event"] or "-"), f"{rms:.4g}", f"{st:.4g}")  # fmt: skip
     return table
