@@ -1,7 +1,7 @@
 """sccli: singularity analysis and singularity-consistent tracking for parallel robots.
 
 The package, from the command line down (equation numbers are the paper's). The math modules
-(``core/``, ``mechanisms/``, ``curve/``, ``motion/``) never import those three, do no I/O and
+(``core/``, ``mechanisms/``, ``curve/``, ``motion/``, ``dynamics/``) never import those three, do no I/O and
 print nothing; they return result objects with a status and a message.
 
 ``cli/``
@@ -15,6 +15,9 @@ print nothing; they return result objects with a status and a message.
 ``motion/``
     ``scp track`` / ``compare``: the closed-loop controller (eq. 19), its integrators and fast
     per-point kernels, the singular points passed, and the resolved-rate / DLS baselines.
+``dynamics/``
+    ``scp track --dynamics``: a lumped inertial model, the flow's exact accelerations, statics
+    and inverse dynamics by virtual work, and a verdict on every singular passage.
 ``mechanisms/``
     Kinematic models (platform + leg model, or equations).
 ``core/``

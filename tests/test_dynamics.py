@@ -338,3 +338,25 @@ def test_holding_torque_grows_like_one_over_the_platform_measure(offset):
     value, sigma = growth(offset)
     assert sigma < ref_sigma / 5
     assert value == pytest.approx(ref, rel=0.05)
+
+
+#: Inclination (deg) of the line through the paper's start whose run passes S2 exactly, as
+#: ``scripts/s2_torques.py`` locates it (an input here, not an expected output).
+EXACT_S2 = 138.30243036
+
+
+def s2_passage(offset: float):
+    sets = [f"path.angle={EXACT_S2 + offset!r}deg", "run.duration=7"]
+    sc_ = load_scenario("five_bar_paper", sets)
+    result = track(sc_.mechanism, sc_.path, sc_.q0, sc_.track_settings)
+    verdicts = vd.verdicts(sc_.mechanism, sc_.path, sc_.dynamics, sc_.track_settings, result)
+    return [v for v in verdicts if v.label.removeprefix("near-") == "S2"][0]
+
+
+def test_tracked_torques_near_s2_grow_like_one_over_the_platform_measure():
+    far, near = s2_passage(1.0), s2_passage(0.1)
+    assert near.platform_measure < far.platform_measure / 50
+    ratio = np.abs(near.tau).max() / np.abs(far.tau).max()
+    assert ratio == pytest.approx(far.platform_measure / near.platform_measure, rel=0.03)
+    # the load is not balanced along the singular direction: an exact S2 pass is infeasible
+    assert near.consistency > 0.1 and far.consistency > 0.1
