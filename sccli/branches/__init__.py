@@ -1,0 +1,1 @@
+"""Bifurcation branches at Type B points (S3/S4): local structure, branch graph, passage."""
