@@ -19,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from sccli.branches.local import branch_point, bifurcation_roots
+from sccli.branches.local import bifurcation_roots, branch_point
 from sccli.core.paths import Line
 from sccli.curve.trace import Curve
 from sccli.mechanisms import Mechanism, PlanarRotaryRod, PointPlatform
@@ -46,6 +46,12 @@ def ik(p, mode, base, arm, rod):
     return np.arctan2(w[1], w[0]) - mode * np.arccos(c)
 
 
+def limit_angle(p, base, folded):
+    """Arm angle of a chain at its limit: along ``p - B`` (extended) or opposite (folded)."""
+    w = p - base
+    return np.arctan2(w[1], w[0]) + (np.pi if folded else 0.0)
+
+
 def at_point(mech, line, s, theta):
     curve = Curve(mech, line, np.concatenate([[s], theta]))
     return curve, branch_point(curve, curve.to_u(np.concatenate([[s], theta])))
@@ -64,8 +70,8 @@ def s4_case(rod, arm, r1, r2, direction_deg):
     x = circles_meet(r1, r2)
     d = np.array([np.sin(np.radians(direction_deg)), np.cos(np.radians(direction_deg))])
     line = Line(x - 0.5 * d, d)
-    modes = (1, 1)  # at a limit both modes give the same angle
-    theta = np.array([ik(x, m, b, arm, rod) for m, b in zip(modes, BASES, strict=True)])
+    theta = np.array([limit_angle(x, b, not np.isclose(r, arm + rod))
+                      for b, r in zip(BASES, (r1, r2), strict=True)])  # fmt: skip
     rates, reach = [], []
     for b, r_star in zip(BASES, (r1, r2), strict=True):
         rho_dot = (x - b) @ d / r_star
@@ -78,8 +84,8 @@ def s4_case(rod, arm, r1, r2, direction_deg):
 CASES = {
     "both extended, into the lens": (1.12, 1.0, 2.12, 2.12, 20.0),
     "both extended, steep": (1.12, 1.0, 2.12, 2.12, -45.0),
-    "1 folded, 2 extended": (1.5, 0.8, 0.7, 2.3, 100.0),
-    "1 folded, 2 extended, other way": (1.5, 0.8, 0.7, 2.3, 160.0),
+    "1 folded, 2 extended, isolated": (1.5, 0.8, 0.7, 2.3, 100.0),
+    "1 folded, 2 extended, crossing": (1.5, 0.8, 0.7, 2.3, 45.0),
 }
 
 
@@ -127,7 +133,7 @@ def tangent_case(mode2):
     touch = BASES[0] + 0.5 * np.array([np.cos(phi), np.sin(phi)])
     d = np.array([-np.sin(phi), np.cos(phi)])
     line = Line(touch - 0.6 * d, d)
-    theta = np.array([ik(touch, 1, BASES[0], arm, rod), ik(touch, mode2, BASES[1], arm, rod)])
+    theta = np.array([limit_angle(touch, BASES[0], True), ik(touch, mode2, BASES[1], arm, rod)])
     return mech, line, 0.6, theta, touch, d
 
 
@@ -143,7 +149,9 @@ def test_s3_branch_tangents_match_the_circle_geometry(mode2):
     rho2 = np.hypot(*w)
     c = (rho2**2 + arm**2 - rod**2) / (2 * arm * rho2)
     dc = (rho2**2 - arm**2 + rod**2) / (2 * arm * rho2**2)
-    theta2 = (w[0] * d[1] - w[1] * d[0]) / rho2**2 + mode2 * dc * (w @ d / rho2) / np.sqrt(1 - c * c)
+    theta2 = (w[0] * d[1] - w[1] * d[0]) / rho2**2 + mode2 * dc * (w @ d / rho2) / np.sqrt(
+        1 - c * c
+    )
     truth = [np.array([1.0, alpha + mu * k, theta2]) for mu in (1, -1)]
     _, bp = at_point(mech, line, s, theta)
     assert bp.point_class.kind == "S3" and bp.kind == "crossing"

@@ -188,7 +188,9 @@ def branch_point(curve: Curve, u: np.ndarray, tol: float = sc.TOL) -> BranchPoin
         }[status]
         return BranchPoint(q, u, status, pc, k, empty, [], forms, error, [], msg)
     tangents_u = np.array([V @ c for c in roots])
-    half = [_half(curve, u, t * sign, i, sign) for i, t in enumerate(tangents_u) for sign in (1, -1)]
+    half = [
+        _half(curve, u, t * sign, i, sign) for i, t in enumerate(tangents_u) for sign in (1, -1)
+    ]
     tangents = np.array([_plain(curve, t) for t in tangents_u])
     changes = [tuple(int(c) + 1 for c in np.flatnonzero(half[2 * i].modes != half[2 * i + 1].modes))
                for i in range(len(roots))]  # fmt: skip

@@ -78,6 +78,20 @@ def classify(
         ),
     ] = "",
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="Print only the summary.")] = False,
+    branches: Annotated[
+        bool,
+        typer.Option(
+            "--branches",
+            help="Continue past every Type B point (S3/S4) along every branch and report the "
+            "branch graph (JSON schema sccli.classify/2 with a branches section).",
+        ),
+    ] = False,
+    max_points: Annotated[
+        int,
+        typer.Option(
+            "--max-branch-points", help="With --branches: at most this many Type B points [8]."
+        ),
+    ] = 8,
     plot: PlotOption = False,
     plot_format: PlotFormatOption = "png",
     sets: SetOption = None,
@@ -95,18 +109,27 @@ def classify(
         plot_format = check_plot_format(plot_format, plot)
         sc_ = load_scenario(scenario, sets or [])
         settings = Settings(**_settings(sc_, direction, tol, near_tol, max_arc))
+        if max_points < 1:
+            raise SpecError(f"--max-branch-points: expected a positive integer, got {max_points}")
         folder = Path(out_dir) if out_dir is not None else Path("scp-out") / sc_.name
         if out_dir is not None or plot:
             output_dir(folder)
     result = run(sc_.mechanism, sc_.path, sc_.q0, settings)
     data = report.document(result, sc_.name, sc_.mechanism.name, sc_.path.describe())
+    graph = None
+    if branches:
+        from sccli.branches.graph import branch_graph
+        from sccli.report.branches import add_to_document
+
+        graph = branch_graph(sc_.mechanism, sc_.path, result, settings, max_points)
+        data = add_to_document(data, graph)
     if out_dir is not None:
         write_set({folder / "events.csv": report.events_csv(result),
                    folder / "classify.json": to_json(data)})  # fmt: skip
     if plot:
         from sccli.report.figures_classify import plot_classify
 
-        figures = plot_classify(sc_.mechanism, sc_.path, result, folder, plot_format)
+        figures = plot_classify(sc_.mechanism, sc_.path, result, folder, plot_format, graph)
         if fmt == "table" and not quiet:
             out.print(f"wrote {', '.join(str(f.path) for f in figures.values())}", soft_wrap=True)
     summary = report.summary_line(result)
@@ -121,6 +144,14 @@ def classify(
         out.print(f"{sc_.path.describe()}; {result.start_note}", soft_wrap=True)
         out.print(report.render_table(result, title, out.width))
         out.print(summary, soft_wrap=True)
+        if graph is not None:
+            from sccli.report.branches import render_edges, render_points
+
+            out.print(render_points(graph, out.width))
+            out.print(render_edges(graph, out.width))
+            out.print(f"Branch graph {graph.status}: {graph.message}", soft_wrap=True)
+    if graph is not None and graph.status == "failed":
+        fail(EXIT_COMPUTE, f"the branch graph could not be completed: {graph.message}")
     if not result.success:
         fail(EXIT_COMPUTE, f"the trace could not be completed: {result.message}")
     hits = [e for e in result.events if _matches(e, wanted)]

@@ -241,8 +241,12 @@ def _pull_on(curve: Curve, q0: np.ndarray):
     )
 
 
-def _trace(curve: Curve, u0: np.ndarray, direction: int, st: Settings, arc_sign: int):
+def _trace(curve: Curve, u0: np.ndarray, direction: int, st: Settings, arc_sign: int,
+           toward: np.ndarray | None = None):  # fmt: skip
     """Trace one way from ``u0``; returns ``(samples, events, termination)``.
+
+    ``toward`` (scaled, shape ``(n+1,)``), if given, orients the start tangent along it
+    instead of by ``direction`` (a half-branch leaving a Type B point, :mod:`sccli.branches`).
 
     If the numbers break down (e.g. a constraint leaves its domain), the trace ends as
     ``failed`` with the place and the reason, keeping the samples and events so far.
@@ -252,7 +256,7 @@ def _trace(curve: Curve, u0: np.ndarray, direction: int, st: Settings, arc_sign:
     try:
         # overflow and NaN are caught as results (non-convergence, failed steps), not warnings
         with np.errstate(over="ignore", invalid="ignore"):
-            return _trace_into(samples, events, curve, u0, direction, st, arc_sign)
+            return _trace_into(samples, events, curve, u0, direction, st, arc_sign, toward)
     except sc.NUMERIC_ERRORS as e:
         q = samples[-1].q if samples else curve.to_q(u0)
         arc = samples[-1].arc if samples else 0.0
@@ -260,8 +264,11 @@ def _trace(curve: Curve, u0: np.ndarray, direction: int, st: Settings, arc_sign:
         return samples, events, Termination(direction, "failed", msg, q, arc)
 
 
-def _trace_into(samples, events, curve, u0, direction, st, arc_sign):
-    first = curve.sample(u0, 0.0, None, sign=start_sigma(curve, u0, direction))
+def _trace_into(samples, events, curve, u0, direction, st, arc_sign, toward=None):
+    if toward is None:
+        first = curve.sample(u0, 0.0, None, sign=start_sigma(curve, u0, direction))
+    else:
+        first = curve.sample(u0, 0.0, np.asarray(toward, dtype=float))
     h_max = st.step or 0.5 * curve.length
     stepper = Stepper(curve, first, h_max, arc_sign)
     samples.append(first)

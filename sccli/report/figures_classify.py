@@ -176,15 +176,21 @@ CLASSIFY_FIGURES = {
 }
 
 
-def plot_classify(mechanism, path, result, out_dir, fmt="png") -> dict[str, Figure]:
+def plot_classify(mechanism, path, result, out_dir, fmt="png", graph=None) -> dict[str, Figure]:
     """Both classify figures into ``out_dir/<stem>.<fmt>`` (the path in the workspace only
-    for mechanisms with leg geometry)."""
+    for mechanisms with leg geometry); with a branch graph also ``classify_branches``."""
     fmt = style.plot_format(Path("x." + (fmt or "png")))
-    return {
+    figures = {
         stem: func(mechanism, path, result, Path(out_dir) / f"{stem}.{fmt}", fmt)
         for stem, func in CLASSIFY_FIGURES.items()
         if stem != "classify_path" or style.drawable(mechanism)
     }
+    if graph is not None:
+        from sccli.report.figures_branches import plot_branches
+
+        out = Path(out_dir) / f"classify_branches.{fmt}"
+        figures["classify_branches"] = plot_branches(mechanism, path, graph, out, fmt)
+    return figures
 
 
 def events_for_map(mechanism, path, result) -> list[dict]:
