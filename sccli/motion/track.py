@@ -134,23 +134,51 @@ def track(mechanism, path, q0, run, tol=sc.TOL, near_tol=sc.NEAR_TOL, progress=N
     t, q, message = sol.t, sol.q, sol.message
     if status == "failed":
         message += FAILED_HINT
+    sign, passages, note = np.ones(len(t)), [], ""
+    if any(c != "stall" for c in getattr(run, "branch", ("stall",))):
+        from sccli.branches.passage import pass_branches
+
+        resume = _resumer(kernel, path, run, integrate, mechanism.diagonal)
+        t, q, sign, end, text, passages, note = pass_branches(mechanism, path, run, t, q, resume,
+                                                              tol)  # fmt: skip
+        if end is not None:
+            status, message = end, text
     lin = sc.linearize(mechanism, path, q)
     k = _stall(lin, tol, near_tol)
     if k is not None:
-        t, q = t[: k + 1], q[: k + 1]
+        t, q, sign = t[: k + 1], q[: k + 1], sign[: k + 1]
         lin = sc.linearize(mechanism, path, q)
         point = sc.classify_point(sc.linearize(mechanism, path, q[-1]), tol, near_tol)
         status = "stalled"
         message = (
             f"stalled at a Type B point ({point.label}, chains {list(point.chains)}) at"
             f" t = {t[-1]:.6g} s, s = {q[-1, 0]:.6g}: nu -> 0, qdot = b nu has a stationary point"
-        )
-    b = np.array([run.b(float(x)) for x in t])
+        ) + (f"; {note}" if note else "")
+    b = np.array([run.b(float(x)) for x in t]) * sign
     qdot = _record_rate(lin, b, run.gain, run.normalize)
     events = find_passages(mechanism, path, t, q, qdot, tol, near_tol)
+    extra = {"branch_passages": passages} if passages else {}
     return TrackResult(
-        "SC", t, q, qdot, lin.eta, lin.nu(), b, status, message, events, run.transient
+        "SC", t, q, qdot, lin.eta, lin.nu(), b, status, message, events, run.transient, extra
     )
+
+
+def _resumer(kernel, path, run, integrate, diagonal):
+    """``resume(q_start, t_start, factor)`` for :func:`sccli.branches.passage.pass_branches`:
+    the same closed loop from ``q_start`` at ``t_start`` to the end, ``b`` times ``factor``."""
+    from sccli.branches.passage import Shifted
+
+    def resume(q_start, t_start, factor):
+        rest = run.duration - t_start
+        if rest <= 0:
+            return np.zeros(0), np.zeros((0, len(q_start))), "completed", "the run's end"
+        f = sc_field(kernel, Shifted(run.b, t_start, factor), run.gain, run.normalize, diagonal)
+        sol = integrate(f, q_start, rest, run.rate, _range_stop(path), None, rtol=run.rtol,
+                        atol=run.atol)  # fmt: skip
+        status = {"completed": "completed", "stopped": "path_end"}.get(sol.status, "failed")
+        return t_start + sol.t, sol.q, status, sol.message
+
+    return resume
 
 
 #: Added to the message of a run whose integration broke down.

@@ -49,7 +49,7 @@ def trajectory_csv(result) -> str:
 def track_summary(result, scenario, settings) -> dict:
     """The ``summary.json`` object."""
     t_back, d_back = result.closest_return()
-    return {
+    summary = {
         "schema": TRACK_SCHEMA,
         "scenario": scenario.name,
         "mechanism": scenario.mechanism.name,
@@ -72,6 +72,12 @@ def track_summary(result, scenario, settings) -> dict:
         "max_sdot": float(np.abs(result.qdot[:, 0]).max()),
         "closest_return_to_start": {"t": t_back, "distance": d_back},
     }
+    passages = result.extra.get("branch_passages", [])
+    if passages:  # only runs with run.branch continue/switch that passed a Type B point
+        from sccli.branches.passage import passage_summary
+
+        summary["branch_passages"] = [passage_summary(result, p) for p in passages]
+    return summary
 
 
 def write_track(out: Path, result, summary: dict) -> list[Path]:
@@ -107,6 +113,13 @@ def track_tables(summary: dict):
     if back["t"] is not None and np.isfinite(back["t"]):
         head.add_row(
             "closest return to start", f"t = {back['t']:.4g} s, |dq| = {back['distance']:.3g}"
+        )
+    for p in summary.get("branch_passages", []):
+        head.add_row(
+            f"branch passage at t = {p['t']:.4g} s",
+            f"{p['kind']} {p['choice']}: branch {p['taken']['branch']} ({p['taken']['sign']:+d}),"
+            f" modes {p['modes_before']} -> {p['modes_after']}, step {p['step']:.3g},"
+            f" max |eta| through {p['max_eta_through']:.3g}",
         )
     events = Table(title="singular points passed", title_justify="left")
     for col in ("t (s)", "kind", "s", "chains", "sdot", "max |thetadot|", "measure"):

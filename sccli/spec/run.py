@@ -13,6 +13,8 @@ Format (every key optional)::
       transient: 3.0          # s: |eta| after this time is the tracking error
       rtol: 1.0e-10           # adaptive integrator only
       atol: 1.0e-12
+      branch: stall           # at a Type B point: stall, continue, switch, or a list with
+                              # one choice per encounter, e.g. [switch, continue]
 """
 
 from __future__ import annotations
@@ -35,6 +37,7 @@ _KEYS = (
     "transient",
     "rtol",
     "atol",
+    "branch",
 )
 _B_KEYS = ("profile", "value", "ramp", "sign")
 
@@ -77,6 +80,7 @@ class RunSettings:
     transient: float
     rtol: float
     atol: float
+    branch: tuple = ("stall",)
 
     @property
     def step(self) -> float:
@@ -91,6 +95,7 @@ class RunSettings:
             "integrator": self.integrator,
             "normalize": self.normalize,
             "transient": self.transient,
+            "branch": list(self.branch),
         }
 
 
@@ -128,7 +133,21 @@ def run_settings(f: Field, n: int) -> RunSettings:
         transient=transient,
         rtol=get("rtol").positive(),
         atol=get("atol").positive(),
+        branch=branch_plan(f.get("branch", "stall")),
     )
+
+
+#: Choices of ``run.branch`` (see :mod:`sccli.branches.passage`).
+BRANCH_CHOICES = ("stall", "continue", "switch")
+
+
+def branch_plan(f: Field) -> tuple:
+    """``run.branch``: one choice, or a non-empty list with one choice per Type B encounter."""
+    if isinstance(f.value, list):
+        if not f.value:
+            raise f.error("expected a choice or a non-empty list of choices, got []")
+        return tuple(f[i].choice(BRANCH_CHOICES) for i in range(len(f.value)))
+    return (f.choice(BRANCH_CHOICES),)
 
 
 def gain(f: Field, n: int) -> np.ndarray:
