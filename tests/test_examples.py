@@ -45,3 +45,20 @@ def test_a_path_just_beside_the_s4_point_reports_near_s4():
     assert near and all(e["chains"] == [1, 2] and e["measure"] < 1e-2 for e in near)
     assert s1 and all(abs(e["s"] - near[0]["s"]) < 1e-6 for e in s1)
     assert not [e for e in events if e["kind"] == "S4" and not e["near"]]
+
+
+@pytest.mark.parametrize(
+    "stem, kind", [("five_bar_s4_branches", "S4"), ("five_bar_s3_branches", "S3")]
+)
+def test_branch_examples_cross_and_are_passed(stem, kind, tmp_path):
+    path = EXAMPLES / f"{stem}.yaml"
+    r = runner.invoke(app, ["classify", str(path), "--branches", "-f", "json"])
+    assert r.exit_code == 0, r.output
+    doc = json.loads(r.stdout)
+    points = [n["structure"] for n in doc["branches"]["nodes"] if n["kind"] == "type_b"]
+    assert points and all(p["kind"] == "crossing" and p["branches"] == 2 for p in points)
+    assert kind in {p["class"] for p in points}
+    r = runner.invoke(app, ["track", str(path), "--out", str(tmp_path), "-f", "json"])
+    assert r.exit_code == 0, r.output
+    (p,) = json.loads(r.stdout)["branch_passages"]
+    assert p["kind"] == kind and p["max_eta_after"] < 1e-9

@@ -1,0 +1,116 @@
+"""`classify --branches`: the branch graph past every Type B point of a five-bar."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from sccli.branches.graph import branch_graph
+from sccli.core.paths import Line
+from sccli.curve.classify import Settings, classify
+from sccli.mechanisms import Mechanism, PlanarRotaryRod, PointPlatform
+
+BASES = np.array([[1.0, 0.0], [-1.0, 0.0]])
+ON_CURVE = 1e-10
+
+
+def five_bar(rod, arm=1.0):
+    legs = PlanarRotaryRod(BASES.copy(), np.full(2, arm), np.full(2, rod))
+    return Mechanism("test", "", PointPlatform(2), legs, np.zeros((2, 2)))
+
+
+def tangent_line():
+    phi = np.radians(-60)
+    touch = BASES[0] + 0.5 * np.array([np.cos(phi), np.sin(phi)])
+    d = np.array([-np.sin(phi), np.cos(phi)])
+    return Line(touch - 0.6 * d, d)
+
+
+def graph_from(s0, modes, max_arc=5.0):
+    mech, path = five_bar(1.5), tangent_line()
+    q0 = np.concatenate([[s0], mech.inverse(path.gamma(s0), np.array(modes))])
+    st = Settings(direction=0, max_arc=max_arc)
+    return mech, path, branch_graph(mech, path, classify(mech, path, q0, st), st)
+
+
+def wrap(x):
+    return (x + np.pi) % (2 * np.pi) - np.pi
+
+
+@pytest.mark.parametrize("s0, modes", [(0.0, (1, 1)), (0.8, (-1, 1)), (0.8, (1, -1))])
+def test_every_edge_lies_on_eta_zero(s0, modes):
+    mech, path, g = graph_from(s0, modes)
+    assert g.status == "complete" and g.points
+    for e in g.edges:
+        eta = mech.eta(path.gamma(e.q[:, 0]), e.q[:, 1:])
+        assert np.abs(eta).max() < ON_CURVE, e.index
+    for node in g.points:  # every half-branch of every crossing is travelled exactly once
+        assert node.point.kind == "crossing"
+        assert len(node.used) == 2 * node.point.branches
+
+
+def between_points(g):
+    """Curves between Type B nodes: (sorted node places, arc length, event places). The start
+    node splits the curve it lies on in two edges: those are joined."""
+    place = {n.index: tuple(np.round(np.r_[n.q[0], wrap(n.q[1:])], 7)) for n in g.points}
+    pieces = [(e.start, e.end, float(e.arc[-1]), [round(ev.s, 7) for ev in e.events])
+              for e in g.edges]  # fmt: skip
+    from_start = [p for p in pieces if p[0] == 0]
+    if len(from_start) == 2 and all(p[1] in place for p in from_start):
+        (_, a, la, ea), (_, b, lb, eb) = from_start
+        pieces = [p for p in pieces if p[0] != 0] + [(a, b, la + lb, ea + eb)]
+    out = []
+    for a, b, arc, events in pieces:
+        if a in place and b in place:
+            out.append((tuple(sorted([place[a], place[b]])), arc, sorted(events)))
+    return sorted(out)
+
+
+def test_branches_from_either_side_of_a_crossing_are_the_same_curves():
+    """Starting before the S3 point (s = 0.6) or after it, on any mode, gives the same Type B
+    points and the same pieces of curve between them (arc lengths agree to the tracer's
+    1e-3 accuracy, the events on them to 1e-7)."""
+    graphs = [graph_from(s0, m)[2] for s0, m in [(0.0, (1, 1)), (0.8, (-1, 1))]]
+    pts = [sorted(tuple(np.round(np.r_[n.q[0], wrap(n.q[1:])], 7)) for n in g.points)
+           for g in graphs]  # fmt: skip
+    assert pts[0] == pts[1] and len(pts[0]) == 2
+    a, b = (between_points(g) for g in graphs)
+    assert len(a) == len(b) >= 2
+    for x, y in zip(a, b, strict=True):
+        assert x[0] == y[0] and x[2] == y[2]
+        assert abs(x[1] - y[1]) <= 1e-3 * max(x[1], 1.0)
+
+
+def test_max_points_limits_the_graph():
+    mech, path, g = graph_from(0.0, (1, 1))
+    mech, path = five_bar(1.5), tangent_line()
+    q0 = np.concatenate([[0.0], mech.inverse(path.gamma(0.0), np.array((1, 1)))])
+    st = Settings(direction=0, max_arc=5.0)
+    small = branch_graph(mech, path, classify(mech, path, q0, st), st, max_points=1)
+    assert small.status == "truncated" and len(small.points) == 1
+    assert any(n.status == "branch_limit" for n in small.nodes)
+    assert len(g.points) == 2
+
+
+def test_document_section_and_schema(tmp_path):
+    from typer.testing import CliRunner
+
+    from sccli.cli import app
+
+    out = tmp_path / "o"
+    res = CliRunner().invoke(app, ["classify", "examples/five_bar_bifurcation.yaml", "--branches",
+                                   "--out", str(out), "-q"])  # fmt: skip
+    assert res.exit_code == 0, res.output
+    doc = json.loads((out / "classify.json").read_text())
+    assert doc["schema"] == "sccli.classify/2"
+    (node,) = [n for n in doc["branches"]["nodes"] if n["kind"] == "type_b"]
+    assert node["structure"]["kind"] == "crossing" and node["structure"]["branches"] == 2
+    res = CliRunner().invoke(app, ["classify", "examples/five_bar_bifurcation.yaml", "--out",
+                                   str(tmp_path / "p"), "-q"])  # fmt: skip
+    plain = json.loads((tmp_path / "p" / "classify.json").read_text())
+    assert plain["schema"] == "sccli.classify/1" and "branches" not in plain
+    assert {k: v for k, v in doc.items() if k not in ("schema", "branches")} == {
+        k: v for k, v in plain.items() if k != "schema"
+    }
