@@ -114,3 +114,33 @@ def test_document_section_and_schema(tmp_path):
     assert {k: v for k, v in doc.items() if k not in ("schema", "branches")} == {
         k: v for k, v in plain.items() if k != "schema"
     }
+
+
+def test_figures_and_map_draw_the_branches(tmp_path):
+    """At the double extension all four working-mode combinations meet (each half-branch is
+    one of them), so the map shows a branch piece ending at the S4 point in every panel."""
+    from typer.testing import CliRunner
+
+    from sccli.branches.graph import branch_graph
+    from sccli.report.figures_branches import map_pieces, plot_branches
+    from sccli.spec import load_scenario
+
+    sc_ = load_scenario("examples/five_bar_s4_branches.yaml")
+    st = Settings(**sc_.classify_options)
+    g = branch_graph(sc_.mechanism, sc_.path, classify(sc_.mechanism, sc_.path, sc_.q0, st), st)
+    fig = plot_branches(sc_.mechanism, sc_.path, g, tmp_path / "b.png")
+    assert fig.path.exists() and [m["kind"] for m in fig.events].count("S4") == 1
+    (node,) = g.points
+    x = sc_.path.gamma(node.q[0])
+    ending = {p["modes"] for p in map_pieces(sc_.mechanism, sc_.path, g)
+              if min(np.linalg.norm(p["xy"] - x, axis=1)) < 1e-6}  # fmt: skip
+    assert ending == {(1, 1), (1, -1), (-1, 1), (-1, -1)}
+    from sccli.cli import app
+
+    res = CliRunner().invoke(app, ["map", "five_bar_paper", "--scenario",
+                                   "examples/five_bar_s4_branches.yaml", "--branches", "-r", "60",
+                                   "-o", str(tmp_path / "m.png")])  # fmt: skip
+    assert res.exit_code == 0, res.output
+    res = CliRunner().invoke(app, ["map", "five_bar_paper", "--branches", "-o",
+                                   str(tmp_path / "n.png")])  # fmt: skip
+    assert res.exit_code == 2 and "--scenario" in res.output

@@ -71,6 +71,14 @@ def map_command(
         bool,
         typer.Option("--events/--no-events", help="With --scenario, classify it and mark events."),
     ] = True,
+    branches: Annotated[
+        bool,
+        typer.Option(
+            "--branches",
+            help="With --scenario: continue past its Type B points (as classify --branches) and"
+            " draw each branch in the panel of its working modes.",
+        ),
+    ] = False,
     resolution: Annotated[
         int, typer.Option("--resolution", "-r", min=20, max=2000, help="Grid nodes along x.")
     ] = 300,
@@ -88,7 +96,7 @@ def map_command(
         out_file = _out_file(out_file, fmt)
         output_file(out_file)
         mech, label, source = _mechanism(mechanism)
-        path, start, marks = None, None, []
+        path, start, marks, pieces = None, None, [], []
         for a in path_fields or []:
             key, sep, _ = a.partition("=")
             if not sep or not all(k.strip() for k in key.split(".")):
@@ -100,11 +108,14 @@ def map_command(
             _same_mechanism(scenario, label, source)
             mech, path = sc_.mechanism, sc_.path
             start = (path.gamma(sc_.q0[0]), sc_.q0[1:])
-            if events:
-                marks = _events(sc_)
+            if events or branches:
+                marks, pieces = _events(sc_, branches)
+                marks = marks if events else []
         elif path_fields:
             with _path_option(path_fields, ""):
                 path = build_path(_path_doc(path_fields), mech)
+        elif branches:
+            raise SpecError("--branches draws a scenario's branches; give --scenario too")
         elif sets:
             raise SpecError("--set changes a scenario; give --scenario too")
         if not workspace.supports(mech):
@@ -116,21 +127,32 @@ def map_command(
             )
         fixed = _fixed(mech, orientation, start)
         wmap = workspace.workspace_map(mech, resolution=resolution, fixed=fixed)
-        fig = plot_map(wmap, mech, out_file, path=path, events=marks, start=start, fmt=fmt or None)
+        fig = plot_map(wmap, mech, out_file, path=path, events=marks, start=start, fmt=fmt or None,
+                       branches=pieces)  # fmt: skip
     out.print(
         f"wrote {fig.path} ({len(wmap.modes)} working-mode panels, grid {len(wmap.x)} x "
         f"{len(wmap.y)}, cell {wmap.cell:.3g} m, {len(marks)} events marked)"
     )
 
 
-def _events(sc_) -> list[dict]:
-    """The scenario's events (as `scp classify` finds them) as map markers."""
+def _events(sc_, branches: bool = False) -> tuple[list[dict], list[dict]]:
+    """The scenario's events (as `scp classify` finds them) as map markers and, with
+    ``branches``, the branch graph's edges as pieces per working-mode combination."""
     from sccli.curve.classify import Settings, classify
     from sccli.report.figures_classify import events_for_map
 
     settings = Settings(**sc_.classify_options)
     result = classify(sc_.mechanism, sc_.path, sc_.q0, settings)
-    return events_for_map(sc_.mechanism, sc_.path, result)
+    marks = events_for_map(sc_.mechanism, sc_.path, result)
+    if not branches:
+        return marks, []
+    from sccli.branches.graph import branch_graph
+    from sccli.report.figures_branches import map_pieces
+
+    graph = branch_graph(sc_.mechanism, sc_.path, result, settings)
+    for e in graph.edges:
+        marks += events_for_map(sc_.mechanism, sc_.path, e)
+    return marks, map_pieces(sc_.mechanism, sc_.path, graph)
 
 
 def _fixed(mech, orientation: str, start) -> list[float]:

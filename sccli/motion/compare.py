@@ -93,6 +93,10 @@ def assess(r: TrackResult, limits: Limits, first_s, sign: int) -> dict:
     }
     if row["max_eta_after_transient"] is None:
         row["max_eta_after_transient_reason"] = r.after_transient_reason
+    passages = r.extra.get("branch_passages", [])
+    if passages:  # SC with run.branch: the choice made at each Type B point
+        row["branch_passages"] = [{k: p.to_dict()[k] for k in ("t", "choice", "kind", "taken",
+                                   "modes_before", "modes_after")} for p in passages]  # fmt: skip
     if failure is None:
         row["failure_reason"] = (
             "none: no joint speed limit exceeded, no integration failure or stall, path kept"

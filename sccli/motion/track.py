@@ -257,6 +257,10 @@ def track(mechanism, path, q0, run, tol=sc.TOL, near_tol=sc.NEAR_TOL, progress=N
     b = np.array([run.b(float(x)) for x in t]) * sign
     qdot = _record_rate(lin, b, run.gain, run.normalize)
     events = find_passages(mechanism, path, t, q, qdot, tol, near_tol)
+    if passages:  # a branch passage is one step, not motion: what interpolation sees inside
+        # it (an S1 where a chain's mode flips across the step) is the passage itself
+        steps = [(p.t, p.t + 1.0 / run.rate) for p in passages]
+        events = [e for e in events if not any(a < e.t < b for a, b in steps)]
     extra = {"branch_passages": passages} if passages else {}
     return TrackResult(
         "SC", t, q, qdot, lin.eta, lin.nu(), b, status, message, events, run.transient,

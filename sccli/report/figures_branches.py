@@ -71,3 +71,22 @@ def plot_branches(mechanism, path, graph, out, fmt=None, title=None):
                  fontsize=9)  # fmt: skip
     fig.tight_layout()
     return _save(fig, out, fmt, marked)
+
+
+def map_pieces(mechanism, path, graph) -> list[dict]:
+    """The graph's edges cut where the working modes change, as ``scp map`` overlays: one
+    dict per piece with ``edge`` (1-based), ``modes`` and ``xy`` (pose x, y, shape (N, 2))."""
+    out = []
+    for e in graph.edges:
+        poses = np.asarray(path.gamma(e.q[:, 0]))
+        modes = np.asarray(mechanism.modes(poses, e.q[:, 1:]), dtype=int)
+        if len(modes) > 1:  # at a Type B end a chain sits at its limit: take its neighbour's
+            modes[0], modes[-1] = modes[1], modes[-2]
+        cut = np.flatnonzero(np.any(modes[1:] != modes[:-1], axis=1)) + 1
+        for part in np.split(np.arange(len(e.q)), cut):
+            if len(part) == 0:
+                continue
+            take = np.r_[max(part[0] - 1, 0), part]  # join up with the piece before
+            out.append({"edge": e.index + 1, "modes": tuple(int(m) for m in modes[part[-1]]),
+                        "xy": poses[take, :2]})  # fmt: skip
+    return out

@@ -93,6 +93,18 @@ def plot_joint_curves(mechanism, path, run, out, fmt=None, title=None) -> Figure
             ax.annotate(label, xy, textcoords="offset points", xytext=(5, 4), fontsize=7)
             marked.append({"kind": ev["kind"], "label": label, "t": ev["t"], "xy": xy,
                            "space": name})  # fmt: skip
+        for p in run.extra.get("branch_passages", []):  # the choice at a Type B point
+            k = int(np.searchsorted(t, p.t))
+            ax.annotate(
+                f"{p.choice}",
+                np.degrees(series[k]),
+                xytext=(6, -10),
+                textcoords="offset points",
+                fontsize=7,
+                arrowprops={"arrowstyle": "-"},
+            )
+            marked.append({"kind": "passage", "label": p.choice, "t": p.t, "space": name,
+                           "xy": np.degrees(series[k])})  # fmt: skip
         ax.set_xlabel(f"{sym}_1 (deg)")
         ax.set_ylabel(f"{sym}_2 (deg)")
         ax.set_title(f"{name}-joint space")
@@ -191,6 +203,25 @@ def _mark_times(axes, events, label_axis=0) -> list:
     return marked
 
 
+def _mark_passages(axes, run, label_axis=0) -> list:
+    """A dash-dot line per branch passage (``run.branch``) on every axes, labelled with the
+    choice and the working modes before and after; returns the markers."""
+    marked = []
+    for p in run.extra.get("branch_passages", []):
+        modes = " ".join(
+            f"{int(a):+d}>{int(b):+d}" for a, b in zip(p.modes_before, p.modes_after, strict=True)
+        )
+        text = f"{p.choice}: modes {modes}"
+        for ax in axes:
+            ax.axvline(p.t, color=style.OKABE_ITO["black"], ls="-.", lw=1.0)
+        note = axes[label_axis].annotate(text, (p.t, 0.03), xycoords=("data", "axes fraction"),
+                                         xytext=(-3, 0), textcoords="offset points", ha="right",
+                                         fontsize=7)  # fmt: skip
+        note.set_in_layout(False)
+        marked.append({"kind": "passage", "label": text, "t": p.t})
+    return marked
+
+
 def plot_errors(mechanism, path, run, out, fmt=None, title=None) -> Figure:
     """Fig. 5: ``|eta_i(t)|`` per chain on a log scale, events marked."""
     t, eta = np.asarray(run.t), np.abs(np.asarray(run.eta))
@@ -202,7 +233,7 @@ def plot_errors(mechanism, path, run, out, fmt=None, title=None) -> Figure:
     positive = eta[eta > 0]
     if positive.size:
         ax.set_ylim(max(positive.min() * 0.5, 1e-18), positive.max() * 3)
-    marked = _mark_times([ax], event_dicts(run.events))
+    marked = _mark_times([ax], event_dicts(run.events)) + _mark_passages([ax], run)
     ax.set_xlabel("t (s)")
     ax.set_ylabel("|eta_i| (m^2)")
     ax.legend(loc="best", ncol=2)
@@ -229,7 +260,7 @@ def plot_histories(mechanism, path, run, out, fmt=None, title=None) -> Figure:
         ax.set_ylabel(ylabel)
         ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7)
     axes[1].axhline(0.0, color=style.GREY, lw=0.8)
-    marked = _mark_times(axes, event_dicts(run.events))
+    marked = _mark_times(axes, event_dicts(run.events)) + _mark_passages(axes, run, 2)
     axes[-1].set_xlabel("t (s)")
     axes[0].set_title(title or style.title(mechanism, path, "time histories (Fig. 7)"),
                       fontsize=9)  # fmt: skip

@@ -34,6 +34,8 @@ class MapFigure:
         Every event marker drawn: ``kind``, ``label``, ``xy``, ``panel``.
     size : (int, int)
         Width and height in pixels.
+    branches : list of dict
+        Every branch piece drawn (``edge``, ``modes``, ``xy``, ``panel``).
     """
 
     path: object
@@ -41,6 +43,7 @@ class MapFigure:
     jtheta_loci: list = field(default_factory=list)
     dp_loci: list = field(default_factory=list)
     events: list = field(default_factory=list)
+    branches: list = field(default_factory=list)
 
 
 def zero_contour(x, y, z) -> list[np.ndarray]:
@@ -66,7 +69,8 @@ def _matches(event_modes, singular, combo) -> bool:
     return all(int(m) == int(c) for i, (m, c) in pairs if i + 1 not in singular)
 
 
-def plot_map(wmap, mechanism, out, path=None, events=(), start=None, fmt=None, title=None):
+def plot_map(wmap, mechanism, out, path=None, events=(), start=None, fmt=None, title=None,
+             branches=()):  # fmt: skip
     """Draw and save the singularity map.
 
     Parameters
@@ -82,6 +86,9 @@ def plot_map(wmap, mechanism, out, path=None, events=(), start=None, fmt=None, t
         ``modes`` (working modes at the event, to pick the panels it is drawn on).
     start : (pose, theta), optional
         The mechanism is drawn at this configuration in the panel of its modes.
+    branches : sequence of dict
+        Pieces of branches (``edge``, ``modes``, ``xy``), each drawn in the panel of its modes
+        (:func:`sccli.report.figures_branches.map_pieces`).
 
     Returns
     -------
@@ -135,6 +142,13 @@ def plot_map(wmap, mechanism, out, path=None, events=(), start=None, fmt=None, t
         result.dp_loci.append(dp)
         if len(xy_line):
             ax.plot(xy_line[:, 0], xy_line[:, 1], "-", color=style.PATH_COLOR, lw=1.0)
+        for piece in branches:
+            if tuple(piece["modes"]) == tuple(combo):
+                colour = style.CYCLE[(piece["edge"] - 1) % len(style.CYCLE)]
+                ax.plot(*piece["xy"].T, "-", color=colour, lw=3.0, alpha=0.6, zorder=4)
+                ax.annotate(f"edge {piece['edge']}", piece["xy"][len(piece["xy"]) // 2],
+                            fontsize=6, color=colour, zorder=7)  # fmt: skip
+                result.branches.append({**piece, "panel": k})
         if start is not None and start_modes == tuple(combo):
             draw_mechanism(ax, mechanism, *start, labels=True)
         for ev in events:

@@ -179,6 +179,10 @@ def compare_table(data: dict) -> Table:
         f" below {lim['damping_region']:g}"
     )
     first = data["first_singular_s"]
+    for row in data["methods"]:
+        for p in row.get("branch_passages", []):
+            caption += (f"\n{row['method']} at t = {p['t']:.4g} s: {p['kind']} {p['choice']},"
+                        f" modes {p['modes_before']} -> {p['modes_after']}")  # fmt: skip
     table = Table(title=f"{data['scenario']}: SC against resolved rate and DLS",
                   title_justify="left", caption=escape(caption))  # fmt: skip
     table.add_column("method", no_wrap=True)
