@@ -144,3 +144,13 @@ def test_figures_and_map_draw_the_branches(tmp_path):
     res = CliRunner().invoke(app, ["map", "five_bar_paper", "--branches", "-o",
                                    str(tmp_path / "n.png")])  # fmt: skip
     assert res.exit_code == 2 and "--scenario" in res.output
+
+
+def test_bad_branch_limit_is_a_usage_error():
+    from typer.testing import CliRunner
+
+    from sccli.cli import app
+
+    res = CliRunner().invoke(app, ["classify", "examples/five_bar_bifurcation.yaml", "--branches",
+                                   "--max-branch-points", "0"])  # fmt: skip
+    assert res.exit_code == 2 and "--max-branch-points" in res.output

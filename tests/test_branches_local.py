@@ -185,3 +185,17 @@ def test_regular_point_has_no_branches():
     curve = Curve(mech, line, q)
     bp = branch_point(curve, curve.to_u(q))
     assert bp.kind == "not_type_b" and bp.branches == 0
+
+
+def test_the_lens_edge_decides_crossing_against_isolated():
+    """Lines through the double extension X: the lens where both chains reach has its corner
+    at X, bounded by the circles' tangents there. For the paper's geometry the tangent of
+    chain 2's circle is at atan(|X_y| / 1) from the vertical: inside the wedge two branches
+    cross, outside the point is isolated, on the tangent the second order is degenerate."""
+    x = circles_meet(2.12, 2.12)
+    edge = np.degrees(np.arctan2(-x[1], 1.0))  # d = (sin a, cos a) normal to X - B_2
+    kinds = {}
+    for ang in (edge - 1e-3, edge, edge + 1e-3):
+        mech, line, s, theta, _, _ = s4_case(1.12, 1.0, 2.12, 2.12, ang)
+        kinds[ang] = at_point(mech, line, s, theta)[1].kind
+    assert list(kinds.values()) == ["crossing", "higher_order", "isolated"]

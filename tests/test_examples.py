@@ -48,7 +48,8 @@ def test_a_path_just_beside_the_s4_point_reports_near_s4():
 
 
 @pytest.mark.parametrize(
-    "stem, kind", [("five_bar_s4_branches", "S4"), ("five_bar_s3_branches", "S3")]
+    "stem, kind",
+    [("five_bar_s4_branches", "S4"), ("five_bar_s3_branches", "S3"), ("delta_s3_branches", "S3")],
 )
 def test_branch_examples_cross_and_are_passed(stem, kind, tmp_path):
     path = EXAMPLES / f"{stem}.yaml"

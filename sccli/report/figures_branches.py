@@ -32,13 +32,15 @@ def plot_branches(mechanism, path, graph, out, fmt=None, title=None):
     chains = [p.point.point_class.chains for p in graph.points if p.point.point_class.chains]
     chain = chains[0][0] if chains else 1
     colours = [style.OKABE_ITO.get(c, c) for c in PALETTE]
-    ref = None
+    ref, at = None, {}  # at: node index -> its place as drawn (on the first edge touching it)
     for e in graph.edges:
         q = _unwrap(e.q, mechanism.periodic)
         if ref is None:
             ref = q[0, 1:]
         if mechanism.periodic:  # the edge's whole turn nearest the first edge's start
             q[:, 1:] = q[:, 1:] + (_same_branch(q[0, 1:], ref) - q[0, 1:])
+        at.setdefault(e.start, q[0])
+        at.setdefault(e.end, q[-1])
         colour = colours[e.index % len(colours)]
         label = f"edge {e.index + 1}: {e.start + 1} -> {e.end + 1}"
         joint.plot(q[:, 1], q[:, 2 if n > 1 else 1], "-", color=colour, lw=1.6, label=label)
@@ -50,7 +52,7 @@ def plot_branches(mechanism, path, graph, out, fmt=None, title=None):
             side.plot([ev["s"]], [th[chain - 1]], **kw, zorder=6)
     marked = []
     for node in graph.nodes:
-        th = node.q[1:] if ref is None or not mechanism.periodic else _same_branch(node.q[1:], ref)
+        th = at[node.index][1:] if node.index in at else node.q[1:]
         kind = node.point.point_class.kind if node.point is not None else None
         kw = style.kind_style(kind) if kind else {"color": style.GREY, "marker": "s"}
         kw = {**kw, "markersize": 10 if kind else 6, "linestyle": "none"}
