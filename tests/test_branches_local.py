@@ -18,6 +18,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from sccli.branches.local import bifurcation_roots, branch_point
 from sccli.core.paths import Line
@@ -199,3 +201,17 @@ def test_the_lens_edge_decides_crossing_against_isolated():
         mech, line, s, theta, _, _ = s4_case(1.12, 1.0, 2.12, 2.12, ang)
         kinds[ang] = at_point(mech, line, s, theta)[1].kind
     assert list(kinds.values()) == ["crossing", "higher_order", "isolated"]
+
+
+@settings(max_examples=25, deadline=None)
+@given(st.floats(-60.0, 60.0), st.floats(63.0, 117.0))
+def test_double_extension_inside_and_outside_the_lens(inside, outside):
+    """Any line through X inside the lens wedge: two branches with the closed-form tangents;
+    any line outside it: an isolated point."""
+    mech, line, s, theta, k, reach = s4_case(1.12, 1.0, 2.12, 2.12, inside)
+    _, bp = at_point(mech, line, s, theta)
+    assert reach[0] == reach[1] and bp.kind == "crossing"
+    truth = [np.array([0.0, k[0], k[1]]), np.array([0.0, k[0], -k[1]])]
+    same_lines(bp.tangents, [t / np.linalg.norm(t) for t in truth])
+    mech, line, s, theta, k, reach = s4_case(1.12, 1.0, 2.12, 2.12, outside)
+    assert reach[0] != reach[1] and at_point(mech, line, s, theta)[1].kind == "isolated"

@@ -63,3 +63,38 @@ def test_delta_track_through_the_s3_point(delta, choice):
         assert p.modes_before[0] != p.modes_after[0] and r.q[-1, 0] > 0.25
     after = r.t >= p.t + r.transient
     assert after.any() and r.eta_norm[after].max() < 1e-9
+
+
+def test_delta_lowest_point_has_four_branches_by_symmetry():
+    """On the Delta's axis at the lowest reachable point all three chains are fully extended
+    (arm and rod in line, |P_i - B_i| = l + m): rank J = 1, a null space of dimension 3. A
+    vertical line keeps the three-fold symmetry, so the three chains' angle deviations have
+    equal size along every branch: the branch tangents are (0, 1, +-1, +-1) / sqrt(3), four
+    lines, eight half-branches, one per working-mode combination."""
+    from sccli.branches.local import branch_point
+    from sccli.curve.trace import Curve
+
+    mech = library_mechanism("delta_williams")
+    legs = mech.legs
+    offset = np.linalg.norm(legs.base[0, :2]) - np.linalg.norm(mech.attach[0, :2])
+    z = -np.sqrt((legs.arm[0] + legs.rod[0]) ** 2 - offset**2) + legs.base[0, 2]
+    point = np.array([0.0, 0.0, z - mech.attach[0, 2]])
+    assert np.allclose(mech.reach_gap(point), 0.0, atol=1e-12)
+    theta = []
+    for i in range(3):  # the arm along P_i - B_i
+        w = point + mech.attach[i] - legs.base[i]
+        theta.append(np.arctan2(w @ legs.normal[i], w @ legs.zero[i]))
+    up = np.array([0.0, 0.0, 1.0])
+    path = Line(point - 0.3 * up, up)
+    q = np.r_[0.3, theta]
+    curve = Curve(mech, path, q)
+    bp = branch_point(curve, curve.to_u(q))
+    assert bp.point_class.kind == "S4" and bp.null_dim == 3 and bp.kind == "crossing"
+    truth = [np.array([0.0, 1.0, a, b]) / np.sqrt(3) for a in (1, -1) for b in (1, -1)]
+    assert len(bp.tangents) == 4
+    for t in truth:
+        err = min(min(np.abs(f - t).max(), np.abs(f + t).max()) for f in bp.tangents)
+        assert err < 1e-8
+    assert {tuple(h.modes) for h in bp.half} == {(a, b, c) for a in (1, -1) for b in (1, -1)
+                                                 for c in (1, -1)}  # fmt: skip
+    assert all(h.s_direction == 1 for h in bp.half)  # every branch goes up, into the workspace

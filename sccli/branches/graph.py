@@ -48,7 +48,7 @@ class Node:
     used: set = field(default_factory=set)
 
     def to_dict(self) -> dict:
-        out = {"index": self.index, "kind": self.kind, "s": float(self.q[0]),
+        out = {"index": self.index + 1, "kind": self.kind, "s": float(self.q[0]),
                "theta": [float(x) for x in self.q[1:]], "status": self.status}  # fmt: skip
         if self.point is not None:
             out["structure"] = self.point.to_dict()
@@ -130,7 +130,7 @@ class BranchGraph:
         return {
             "status": self.status,
             "message": self.message,
-            "nodes": [{**n.to_dict(), "index": n.index + 1} for n in self.nodes],
+            "nodes": [n.to_dict() for n in self.nodes],
             "edges": [e.to_dict() for e in self.edges],
         }
 

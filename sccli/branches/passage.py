@@ -184,6 +184,10 @@ def pass_branches(mechanism, path, run, t, q, resume, tol=sc.TOL):
         arriving = curve.to_u(q[k]) - curve.to_u(q[k - 1])
         arriving /= max(float(np.linalg.norm(arriving)), 1e-300)
         back, taken = choose(point, arriving, plan[len(passages)])
+        if not taken.ok:
+            note = (f"the chosen half-branch at t = {t[k]:.6g} s could not be started on the"
+                    " curve")  # fmt: skip
+            break
         b_now = float(run.b(float(t[k]))) * factor
         factor *= taken.b_sign * (1 if b_now > 0 else -1)
         q_next = curve.to_q(taken.start_u)
