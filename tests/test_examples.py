@@ -49,7 +49,12 @@ def test_a_path_just_beside_the_s4_point_reports_near_s4():
 
 @pytest.mark.parametrize(
     "stem, kind",
-    [("five_bar_s4_branches", "S4"), ("five_bar_s3_branches", "S3"), ("delta_s3_branches", "S3")],
+    [
+        ("five_bar_s4_branches", "S4"),
+        ("five_bar_s3_branches", "S3"),
+        ("delta_s3_branches", "S3"),
+        ("delta_s4_branches", "S4"),
+    ],
 )
 def test_branch_examples_cross_and_are_passed(stem, kind, tmp_path):
     path = EXAMPLES / f"{stem}.yaml"
@@ -57,9 +62,14 @@ def test_branch_examples_cross_and_are_passed(stem, kind, tmp_path):
     assert r.exit_code == 0, r.output
     doc = json.loads(r.stdout)
     points = [n["structure"] for n in doc["branches"]["nodes"] if n["kind"] == "type_b"]
-    assert points and all(p["kind"] == "crossing" and p["branches"] == 2 for p in points)
+    assert points and all(p["kind"] == "crossing" and p["branches"] >= 2 for p in points)
     assert kind in {p["class"] for p in points}
     r = runner.invoke(app, ["track", str(path), "--out", str(tmp_path), "-f", "json"])
     assert r.exit_code == 0, r.output
     (p,) = json.loads(r.stdout)["branch_passages"]
     assert p["kind"] == kind and p["max_eta_after"] < 1e-9
+    if stem == "delta_s4_branches":  # symmetric: three half-branches turn equally little
+        assert "not unique" in p["note"] and "lowest-numbered" in p["note"]
+        # the continuation flips all three modes; a turn onto any other branch flips two
+        flips = sum(a != b for a, b in zip(p["modes_before"], p["modes_after"], strict=True))
+        assert flips == 2

@@ -64,6 +64,9 @@ class BranchPassage:
     modes_before, modes_after : ndarray of int, shape (n,)
     b_sign : int
         Factor applied to ``b`` from the step on.
+    note : str
+        Set when the choice was not unique (``switch`` with several half-branches turning
+        equally little, as at a symmetric point): which one was taken.
     """
 
     t: float
@@ -80,6 +83,7 @@ class BranchPassage:
     modes_before: np.ndarray
     modes_after: np.ndarray
     b_sign: int
+    note: str = ""
 
     def to_dict(self) -> dict:
         return {
@@ -98,6 +102,7 @@ class BranchPassage:
             "modes_before": [int(m) for m in self.modes_before],
             "modes_after": [int(m) for m in self.modes_after],
             "b_sign": self.b_sign,
+            "note": self.note,
         }
 
 
@@ -127,16 +132,29 @@ def pass_index(mechanism, path, q: np.ndarray) -> int | None:
     return int(low[0]) if len(low) else None
 
 
+#: Two half-branches whose cosines with the incoming direction differ by less than this tie.
+TIE = 1e-6
+
+
 def choose(point, arriving: np.ndarray, choice: str):
-    """``(arrived, taken)`` half-branches of ``point`` for a run arriving along ``arriving``
-    (scaled direction of motion) and ``choice`` ``continue`` or ``switch``."""
+    """``(arrived, taken, note)``: half-branches of ``point`` for a run arriving along
+    ``arriving`` (scaled direction of motion) and ``choice`` ``continue`` or ``switch``; ``note``
+    says so when several half-branches tie for ``switch`` (the lowest branch index is taken)."""
     back = max(point.half, key=lambda h: float(h.tangent_u @ -arriving))
     if choice == "continue":
         taken = next(h for h in point.half if h.branch == back.branch and h.sign != back.sign)
-    else:
-        others = [h for h in point.half if h.branch != back.branch]
-        taken = max(others, key=lambda h: float(h.tangent_u @ arriving))
-    return back, taken
+        return back, taken, ""
+    others = [h for h in point.half if h.branch != back.branch]
+    taken = max(others, key=lambda h: float(h.tangent_u @ arriving))
+    best = float(taken.tangent_u @ arriving)
+    tied = [h for h in others if float(h.tangent_u @ arriving) > best - TIE]
+    note = ""
+    if len(tied) > 1:
+        taken = min(tied, key=lambda h: (h.branch, -h.sign))
+        names = ", ".join(f"{h.branch + 1} ({h.sign:+d})" for h in tied)
+        note = (f"switch is not unique here: half-branches {names} turn equally little; took"
+                f" the lowest-numbered, branch {taken.branch + 1} ({taken.sign:+d})")  # fmt: skip
+    return back, taken, note
 
 
 def pass_branches(mechanism, path, run, t, q, resume, tol=sc.TOL):
@@ -183,7 +201,7 @@ def pass_branches(mechanism, path, run, t, q, resume, tol=sc.TOL):
             break
         arriving = curve.to_u(q[k]) - curve.to_u(q[k - 1])
         arriving /= max(float(np.linalg.norm(arriving)), 1e-300)
-        back, taken = choose(point, arriving, plan[len(passages)])
+        back, taken, tie = choose(point, arriving, plan[len(passages)])
         if not taken.ok:
             note = (f"the chosen half-branch at t = {t[k]:.6g} s could not be started on the"
                     " curve")  # fmt: skip
@@ -202,7 +220,7 @@ def pass_branches(mechanism, path, run, t, q, resume, tol=sc.TOL):
             float(np.linalg.norm(mechanism.eta(path.gamma(q_next[0]), q_next[1:]))),
             float(np.abs(q_next[1:] - q[k, 1:]).max() / dt),
             np.asarray(mechanism.modes(pose, q[k, 1:]), dtype=int), taken.modes,
-            int(factor),
+            int(factor), tie,
         ))  # fmt: skip
         t = np.concatenate([t[: k + 1], t2])
         q = np.vstack([q[: k + 1], q2])

@@ -129,7 +129,8 @@ def track_tables(summary: dict):
             f"branch passage at t = {p['t']:.4g} s",
             f"{p['kind']} {p['choice']}: branch {p['taken']['branch']} ({p['taken']['sign']:+d}),"
             f" modes {p['modes_before']} -> {p['modes_after']}, step {p['step']:.3g},"
-            f" max |eta| through {p['max_eta_through']:.3g}",
+            f" max |eta| through {p['max_eta_through']:.3g}"
+            + (f"; {p['note']}" if p["note"] else ""),
         )
     events = Table(title="singular points passed", title_justify="left")
     for col in ("t (s)", "kind", "s", "chains", "sdot", "max |thetadot|", "measure"):
