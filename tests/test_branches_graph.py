@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -154,3 +155,26 @@ def test_bad_branch_limit_is_a_usage_error():
     res = CliRunner().invoke(app, ["classify", "examples/five_bar_bifurcation.yaml", "--branches",
                                    "--max-branch-points", "0"])  # fmt: skip
     assert res.exit_code == 2 and "--max-branch-points" in res.output
+
+
+def test_equation_mechanism_gives_the_same_branches(tmp_path):
+    """The five-bar written as constraint equations (examples/five_bar_equations.yaml) on the S4
+    line of five_bar_s4_branches: the same point, structure and tangents as the leg model."""
+    from sccli.spec import load_scenario
+
+    text = (Path(__file__).parent.parent / "examples" / "five_bar_equations.yaml").read_text()
+    text = text.replace("  start: [0.0, -1.5]", "  start: [0.3, -1.2]")
+    text = text.replace("  angle: 135deg", "  direction: [-0.3, -0.6693314312876679]")
+    text = text.replace("  theta: [-90deg, -90deg]", "  theta: [-1.1754, -1.3675]")
+    (tmp_path / "eq.yaml").write_text(text)
+    points = []
+    for name in (str(tmp_path / "eq.yaml"), "examples/five_bar_s4_branches.yaml"):
+        s = load_scenario(name)
+        st = Settings(**s.classify_options)
+        g = branch_graph(s.mechanism, s.path, classify(s.mechanism, s.path, s.q0, st), st)
+        (node,) = g.points
+        points.append(node.point)
+    a, b = points
+    assert a.kind == b.kind == "crossing" and np.allclose(a.q, b.q, atol=1e-9)
+    for t in a.tangents:
+        assert min(min(np.abs(t - u).max(), np.abs(t + u).max()) for u in b.tangents) < 1e-8
