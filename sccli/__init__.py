@@ -1,8 +1,8 @@
 """sccli: singularity analysis and singularity-consistent tracking for parallel robots.
 
 The package, from the command line down (equation numbers are the paper's). The math modules
-(``core/``, ``mechanisms/``, ``curve/``, ``motion/``, ``dynamics/``) never import those three, do no I/O and
-print nothing; they return result objects with a status and a message.
+(``core/``, ``mechanisms/``, ``curve/``, ``motion/``, ``dynamics/``) never import those three,
+do no I/O and print nothing; they return result objects with a status and a message.
 
 ``cli/``
     The typer app (``scp``): parses, calls the library, renders; no math.

@@ -14,6 +14,8 @@ Format (every key optional)::
       rtol: 1.0e-10           # adaptive integrator only
       atol: 1.0e-12
       dynamics: false         # also compute the motor torques (needs inertial data)
+      branch: stall           # at a Type B point: stall, continue, switch, or a list with
+                              # one choice per encounter, e.g. [switch, continue]
 """
 
 from __future__ import annotations
@@ -37,6 +39,7 @@ _KEYS = (
     "rtol",
     "atol",
     "dynamics",
+    "branch",
 )
 _B_KEYS = ("profile", "value", "ramp", "sign")
 
@@ -81,6 +84,7 @@ class RunSettings:
     rtol: float
     atol: float
     dynamics: bool = False
+    branch: tuple = ("stall",)
 
     @property
     def step(self) -> float:
@@ -95,6 +99,7 @@ class RunSettings:
             "integrator": self.integrator,
             "normalize": self.normalize,
             "transient": self.transient,
+            "branch": list(self.branch),
         }
 
 
@@ -133,7 +138,21 @@ def run_settings(f: Field, n: int) -> RunSettings:
         rtol=get("rtol").positive(),
         atol=get("atol").positive(),
         dynamics=get("dynamics").boolean(),
+        branch=branch_plan(f.get("branch", "stall")),
     )
+
+
+#: Choices of ``run.branch`` (see :mod:`sccli.branches.passage`).
+BRANCH_CHOICES = ("stall", "continue", "switch")
+
+
+def branch_plan(f: Field) -> tuple:
+    """``run.branch``: one choice, or a non-empty list with one choice per Type B encounter."""
+    if isinstance(f.value, list):
+        if not f.value:
+            raise f.error("expected a choice or a non-empty list of choices, got []")
+        return tuple(f[i].choice(BRANCH_CHOICES) for i in range(len(f.value)))
+    return (f.choice(BRANCH_CHOICES),)
 
 
 def gain(f: Field, n: int) -> np.ndarray:
