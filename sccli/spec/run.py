@@ -83,8 +83,8 @@ class RunSettings:
     transient: float
     rtol: float
     atol: float
-    dynamics: bool = False
     branch: tuple = ("stall",)
+    dynamics: bool = False
 
     @property
     def step(self) -> float:
