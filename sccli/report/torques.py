@@ -75,13 +75,20 @@ def dynamics_summary(mechanism, path, result, torques, verdicts) -> dict:
             "pose": np.asarray(path.gamma(result.q[k, 0])).tolist(),
             "event": near[0].label if near else None,
         })  # fmt: skip
+    balance = energy_balance(torques)
+    steps = result.extra.get("branch_passages", []) if hasattr(result, "extra") else []
+    if steps:  # run.branch steps over a Type B point: no motion there, the samples jump
+        balance["note"] = (
+            f"the run steps over {len(steps)} Type B point(s) (run.branch); the quadrature"
+            " spans those jumps, so the balance holds only between them"
+        )
     return {
         "unit": unit(mechanism),
         "sign": "motor effort on the arm, positive along increasing theta_i",
         "peak": peaks,
         "rms": np.sqrt(np.nanmean(tau**2, axis=0)).tolist(),
         "peak_static": np.nanmax(np.abs(torques.static), axis=0).tolist(),
-        "energy_balance": energy_balance(torques),
+        "energy_balance": balance,
         "events": [v.to_dict() for v in verdicts],
     }
 
