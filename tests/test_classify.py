@@ -136,8 +136,8 @@ def test_paper_result_document(paper):
     scen, r = paper
     doc = r.to_dict(scen.name, scen.mechanism.name, scen.path.describe())
     assert doc["schema"] == SCHEMA == "sccli.classify/1"
-    assert doc["summary"]["counts"] == {"S1": 4, "S2": 0, "S3": 0, "S4": 0}
-    assert doc["summary"]["near"] == {"S1": 0, "S2": 1, "S3": 0, "S4": 0}
+    assert doc["summary"]["counts"] == {"S1": 4, "S2": 0, "S3": 0, "S4": 0, "P": 2}
+    assert doc["summary"]["near"] == {"S1": 0, "S2": 1, "S3": 0, "S4": 0, "P": 0}
     assert doc["summary"]["closed"] is True
     arcs = [e["arc"] for e in doc["events"]]
     assert arcs == sorted(arcs)

@@ -56,12 +56,13 @@ def test_json_schema(paper_json):
     doc = paper_json
     assert doc["schema"] == "sccli.classify/1"
     assert doc["scenario"] == "five_bar_paper" and doc["mechanism"] == "five_bar_paper"
-    assert doc["summary"]["counts"] == {"S1": 4, "S2": 0, "S3": 0, "S4": 0}
+    assert doc["summary"]["counts"] == {"S1": 4, "S2": 0, "S3": 0, "S4": 0, "P": 2}
     assert doc["summary"]["near"]["S2"] == 1
+    assert doc["summary"]["relation"] == {"A": 6, "B": 0}  # P points are Type A (nu != 0)
     assert doc["summary"]["closed"] is True and doc["summary"]["status"] == "closed"
-    assert [e["index"] for e in doc["events"]] == [1, 2, 3, 4, 5]
+    assert [e["index"] for e in doc["events"]] == [1, 2, 3, 4, 5, 6, 7]
     for e in doc["events"]:
-        assert e["kind"] in ("S1", "S2", "S3", "S4") and e["relation"] in ("A", "B")
+        assert e["kind"] in ("S1", "S2", "S3", "S4", "P") and e["relation"] in ("A", "B")
         assert isinstance(e["near"], bool) and isinstance(e["s"], float)
         assert len(e["theta"]) == 2 and e["chains"] and isinstance(e["measure"], float)
         assert e["meaning"]
@@ -76,14 +77,15 @@ def test_table_output():
     assert "S1" in res.stdout and "S2" in res.stdout
     assert "output link pauses and reverses; chain 1 reconfigures" in res.stdout
     assert "pulled onto eta = 0" in res.stdout
-    assert "5 events: S1 x4, near-S2 x1; Type B: 0. Trace closed" in res.stdout
+    assert "7 events: S1 x4, P x2, near-S2 x1; Type B: 0. Trace closed" in res.stdout
+    assert "with the motors locked the platform can move along twist" in res.stdout
 
 
 def test_quiet_prints_only_the_summary():
     res = run("five_bar_paper", "--quiet")
     assert res.exit_code == 0
     assert res.stdout.strip().splitlines() == [
-        line for line in res.stdout.strip().splitlines() if line.startswith("5 events")
+        line for line in res.stdout.strip().splitlines() if line.startswith("7 events")
     ]
     assert len(res.stdout.strip().splitlines()) == 1
 
@@ -103,7 +105,7 @@ def test_out_writes_both_files(tmp_path, paper_json):
     doc = json.loads((tmp_path / "o" / "classify.json").read_text())
     assert doc["events"] == paper_json["events"]
     rows = list(csv.DictReader(io.StringIO((tmp_path / "o" / "events.csv").read_text())))
-    assert len(rows) == 5
+    assert len(rows) == 7
     assert not list((tmp_path / "o").glob(".*tmp"))
 
 
@@ -117,12 +119,14 @@ def test_out_writes_both_files(tmp_path, paper_json):
         ("S2", 0),  # the paper's S2 is only near: not counted ...
         ("near-S2", 1),  # ... unless asked for
         ("s4, near-s2", 1),
+        ("P", 1),  # the two platform singularities, |p| = m (test_platform.py)
+        ("near-P", 0),
     ],
 )
 def test_fail_on_paper(kinds, code):
     res = run("five_bar_paper", "--fail-on", kinds, "--quiet")
     assert res.exit_code == code, res.output
-    assert "5 events" in res.stdout  # the report is printed before exiting
+    assert "7 events" in res.stdout  # the report is printed before exiting
     if code:
         assert "--fail-on" in res.stderr
 

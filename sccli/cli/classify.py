@@ -27,7 +27,7 @@ from sccli.spec.fields import Field
 
 FORMATS = ("table", "json", "csv")
 #: Tokens accepted by --fail-on: kinds, relations, and their near- variants.
-FAIL_TOKENS = ("S1", "S2", "S3", "S4", "A", "B")
+FAIL_TOKENS = ("S1", "S2", "S3", "S4", "P", "A", "B")
 _CLI = "command line"
 
 
@@ -73,8 +73,9 @@ def classify(
         typer.Option(
             "--fail-on",
             metavar="KINDS",
-            help="Exit 1 if an event of these kinds is found, e.g. S3,S4 or B. Kinds S1-S4, "
-            "relations A/B; near-events count only when named, e.g. near-S2.",
+            help="Exit 1 if an event of these kinds is found, e.g. S3,S4 or B. Kinds S1-S4 and "
+            "P (platform singularity), relations A/B; near-events count only when named, "
+            "e.g. near-S2, near-P.",
         ),
     ] = "",
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="Print only the summary.")] = False,
@@ -138,7 +139,7 @@ def _fail_tokens(text: str) -> set[str]:
         base = raw[5:].upper() if near else raw.upper()
         if base not in FAIL_TOKENS:
             raise SpecError(
-                f"--fail-on: unknown kind {raw!r}; expected S1, S2, S3, S4, A or B,"
+                f"--fail-on: unknown kind {raw!r}; expected S1, S2, S3, S4, P, A or B,"
                 " optionally as near-S2 etc."
             )
         tokens.add(f"near-{base}" if near else base)

@@ -13,6 +13,14 @@ a :class:`Param`: a callable ``point(tau) -> x`` on ``[lo, hi]`` with ``lin(x)``
   ``near_tol``); located by bounded minimisation. A minimum of ``s`` below ``near_tol`` is
   S2 (near between ``tol`` and ``near_tol``) unless the point is exactly S1/S3/S4; a minimum
   of ``nu`` is kept when the point classifies S3 or S4.
+* **Platform singularity** (kind ``P``, :func:`sccli.core.sc.platform_point`): a sign change
+  of ``p_det`` (the signed determinant of the row-normalised ``D_p phi``) located by
+  ``brentq``, and a local minimum of the ``p`` measure by the same candidate rule, located by
+  bounded minimisation. Where ``D_p phi`` only touches singularity (``p_det`` has a double
+  zero, as on the paper's five-bar, whose elbow circles touch) the minimum is then refined to
+  the simple root of the slope of ``p_det`` (:func:`touch`), so it is located as precisely as
+  a sign change. A P point whose singular direction is within the near tolerance of the path
+  tangent is the paper's S2 (:func:`fold_platform`).
 * **Duplicates**: of two events of one kind closer than a gap the one with the smaller
   measure is kept (:func:`dedupe`); a near-Type-B point beside an exact S1 on the same chains
   is the same place (:func:`near_b_hosts`).
@@ -38,6 +46,9 @@ MINIMA = ("s", "nu")
 TYPE_B = ("S3", "S4")
 #: Distance along the curve or run, relative to its extent, within which events are "beside".
 BESIDE = 1e-2
+#: Central-difference step of :func:`touch`, relative to the parameter's interval: balances
+#: the truncation error (~ step^2) against roundoff (~ 1e-16 / step) of the slope of ``p_det``.
+TOUCH_STEP = 1e-5
 
 
 @dataclass(frozen=True)
@@ -80,6 +91,11 @@ def nu0(lin: sc.Linearization) -> float:
 def measure(lin: sc.Linearization, name: str) -> float:
     """The scale-free measure ``name`` (``s`` or ``nu``) of :func:`sccli.core.sc.measures`."""
     return float(getattr(sc.measures(lin), name))
+
+
+def p_det(lin: sc.Linearization) -> float:
+    """The platform test function: signed determinant of the row-normalised ``D_p phi``."""
+    return float(sc.measures(lin).p_det)
 
 
 def candidates(values: np.ndarray, near_tol: float) -> np.ndarray:
@@ -166,6 +182,91 @@ def locate_minimum(param, name, start, tol, near_tol, xtol=XTOL, refine=None):
     if pc.kind == "S1" and not pc.near:  # an S1 that is also close to a bifurcation
         pc = sc.near_type_b(lin, tol, near_tol) or pc
     return Found(tau, x, pc, test) if pc.kind in TYPE_B else None
+
+
+def locate_platform_root(param, tol, near_tol, test, xtol=XTOL):
+    """The P point where ``p_det`` changes sign on ``[lo, hi]``, or None."""
+    tau = root(param, p_det, xtol)
+    x = param.point(tau)
+    pc = sc.platform_point(param.lin(x), tol, near_tol)
+    return None if pc is None else Found(tau, x, pc, test)
+
+
+def locate_platform_minimum(param, start, tol, near_tol, xtol=XTOL):
+    """The (near-)P point at a local minimum of the ``p`` measure, or None.
+
+    An exact P found this way is a touch (or a crossing between samples of one sign):
+    :func:`touch` refines it.
+    """
+    tau = minimum(param, "p", start, xtol)
+    lin = param.at(tau)
+    if measure(lin, "p") < tol:
+        tau = touch(param, tau, xtol)
+        lin = param.at(tau)
+    pc = sc.platform_point(lin, tol, near_tol)
+    test = "local minimum of the p measure"
+    return None if pc is None else Found(tau, param.point(tau), pc, test)
+
+
+def touch(param: Param, tau: float, xtol: float = XTOL) -> float:
+    """Refine ``tau`` of an exact platform singularity found as a minimum of ``p``.
+
+    Where ``p_det`` changes sign close by (a crossing) its root is taken; where it only
+    touches zero (a double zero: ``p`` ~ ``(tau - tau*)^2``, which function values locate
+    only to ~1e-8) the simple root of its slope, by central differences of step
+    :data:`TOUCH_STEP` of the interval. ``tau`` is kept when neither brackets a root
+    within 1e-3 of the interval, or ``D_p phi`` is not square.
+    """
+    span = param.hi - param.lo
+    h = TOUCH_STEP * span
+    lo, hi = max(param.lo + h, tau - 1e-3 * span), min(param.hi - h, tau + 1e-3 * span)
+    if not lo < tau < hi or not np.isfinite(p_det(param.at(tau))):
+        return tau
+
+    def slope(x):
+        return (p_det(param.at(x + h)) - p_det(param.at(x - h))) / (2 * h)
+
+    from scipy.optimize import brentq
+
+    for f in (lambda x: p_det(param.at(x)), slope):
+        a, b = f(lo), f(hi)
+        if a * b < 0:
+            return float(brentq(f, lo, hi, xtol=xtol))
+    return tau
+
+
+def fold_platform(events: list, where: list, window: float, near_tol: float) -> list:
+    """``events`` with each P point that the paper's S2 explains folded into that S2's note.
+
+    A P point's singular direction lies along the path when its ``s`` measure is below
+    ``near_tol`` (then ``p <= sqrt(n) s``: the S2 test sees the same place). It is folded
+    into an S2 event beside it (within ``window``) when that S2 is exact, or when both are
+    near: the S2 row then says "D_p phi singular along the path". An exact P beside a
+    near-S2 keeps its own row (a note names the near-S2): folding it would hide an exact
+    rank drop behind a near label. A P whose direction is along the path with no S2 beside
+    keeps its row with a note. Events are dataclasses with ``point`` and ``note``.
+    """
+    pts = [e.point for e in events]
+    drop, notes = set(), {}
+    for i, p in enumerate(pts):
+        if p.kind != sc.PLATFORM or p.values.get("s", 1.0) >= near_tol:
+            continue
+        s2 = [j for j, h in enumerate(pts) if h.kind == "S2" and abs(where[j] - where[i]) < window]
+        host = next((j for j in s2 if not pts[j].near or p.near), None)
+        what = f"p measure {p.measure:.3g}, along the path {p.values['along_path']:.4g}"
+        if host is not None:
+            drop.add(i)
+            notes[host] = f"D_p phi singular along the path too ({p.label}, {what})"
+        else:
+            beside = "beside a near-S2" if s2 else "no S2 found beside"
+            notes[i] = f"singular direction close to the path tangent ({what}; {beside})"
+    out = []
+    for k, e in enumerate(events):
+        if k in drop:
+            continue
+        note = "; ".join(x for x in (e.note, notes.get(k, "")) if x)
+        out.append(dataclasses.replace(e, note=note))
+    return out
 
 
 def dedupe(events: list, where: Callable, gap: float) -> list:

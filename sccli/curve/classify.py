@@ -28,7 +28,7 @@ from sccli.curve.stops import Termination, closure, collapse, periods, range_exi
 from sccli.curve.trace import Curve, Piece, Sample, Stepper, start_sigma
 
 SCHEMA = "sccli.classify/1"
-KINDS = ("S1", "S2", "S3", "S4")
+KINDS = ("S1", "S2", "S3", "S4", "P")
 
 
 @dataclass(frozen=True)

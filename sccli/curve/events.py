@@ -12,6 +12,12 @@ Test functions, all evaluated on accepted samples of :mod:`sccli.curve.trace`:
   ``tol`` at the located point (:func:`sccli.core.sc.classify_point`).
 * **S2** - a local minimum of the ``s`` measure (``max_i |j_s,i|`` normalised), located by
   bounded minimisation; singular below ``tol``, near-S2 between ``tol`` and ``near_tol``.
+* **P** (platform singularity, outside S1-S4) - ``p_det`` (the signed determinant of the
+  row-normalised ``D_p phi``) changes sign between two samples, located by ``brentq``; or a
+  local minimum of the ``p`` measure, located by bounded minimisation and, where ``D_p phi``
+  only touches singularity, refined to the root of the slope of ``p_det``
+  (:func:`sccli.core.locate.touch`). A P point that the paper's S2 explains is folded into
+  the S2 event (:func:`sccli.core.locate.fold_platform`).
 
 Location, classification and duplicate rules are the shared core :mod:`sccli.core.locate` (also
 used by ``track``, :mod:`sccli.motion.passages`); this module supplies the parametrisation:
@@ -42,7 +48,8 @@ class Event:
     Attributes
     ----------
     kind : str
-        ``S1``, ``S2``, ``S3`` or ``S4``.
+        ``S1``, ``S2``, ``S3``, ``S4``, or ``P`` (platform singularity: ``D_p phi`` loses
+        rank while ``nu`` stays regular).
     relation : str
         Velocity relation: ``A`` (``nu != 0``) or ``B`` (``nu = 0``).
     near : bool
@@ -59,6 +66,11 @@ class Event:
         ``theta_min``, ``s`` and ``nu`` measures at the located point.
     test : str
         Which test function found it.
+    note : str
+        What else is true at the place (e.g. a folded near-Type-B or P point).
+    direction : tuple of float
+        For ``P``: the singular direction, the twist the platform can make with the motors
+        locked (:class:`sccli.core.sc.PlatformDirection`); empty otherwise.
     """
 
     kind: str
@@ -72,6 +84,7 @@ class Event:
     measures: dict = field(default_factory=dict)
     test: str = ""
     note: str = ""
+    direction: tuple[float, ...] = ()
 
     @property
     def theta(self) -> np.ndarray:
@@ -81,8 +94,9 @@ class Event:
     def point(self) -> sc.PointClass:
         """The event's classification as an :class:`sccli.core.sc.PointClass`."""
         return sc.PointClass(
-            self.kind, self.relation, self.near, self.measure, self.chains, self.measures
-        )
+            self.kind, self.relation, self.near, self.measure, self.chains, self.measures,
+            self.direction,
+        )  # fmt: skip
 
     @property
     def label(self) -> str:
@@ -90,6 +104,9 @@ class Event:
         return self.point.label
 
     def to_dict(self) -> dict:
+        return {**self._base(), **sc.platform_fields(self.point)}
+
+    def _base(self) -> dict:
         return {
             "kind": self.kind,
             "label": self.label,
@@ -111,7 +128,7 @@ def _event(curve: Curve, found: locate.Found, arc: float) -> Event:
     p = found.point
     return Event(
         p.kind, p.relation, p.near, float(q[0]), float(arc), q, p.chains, float(p.measure),
-        p.values, found.test,
+        p.values, found.test, "", p.direction,
     )  # fmt: skip
 
 
@@ -120,7 +137,21 @@ def _param(curve: Curve, point, lo: float, hi: float) -> locate.Param:
 
 
 def piece_events(curve: Curve, a: Sample, b: Sample, tol: float, near_tol: float) -> list:
-    """Sign-change events (S1, Type B) on the piece of curve from ``a`` to ``b``."""
+    """Sign-change events (S1, Type B, P) on the piece of curve from ``a`` to ``b``."""
+    return _sign_events(curve, a, b, tol, near_tol) + _platform_events(curve, a, b, tol, near_tol)
+
+
+def _platform_events(curve: Curve, a: Sample, b: Sample, tol: float, near_tol: float) -> list:
+    """A P point where ``p_det`` changes sign between ``a`` and ``b``."""
+    if not a.m.p_det * b.m.p_det < 0:  # False for NaN (D_p phi not square)
+        return []
+    param = _param(curve, Piece(curve, a, b).point, 0.0, 1.0)
+    test = "p_det (det of the row-normalised D_p phi) changes sign"
+    found = locate.locate_platform_root(param, tol, near_tol, test, XTOL)
+    return [] if found is None else [_event(curve, found, a.arc + found.tau * (b.arc - a.arc))]
+
+
+def _sign_events(curve: Curve, a: Sample, b: Sample, tol: float, near_tol: float) -> list:
     refine = None
     if a.sigma != b.sigma:
         test = "nu flips against the continued tangent"
@@ -147,7 +178,7 @@ def minimum_events(curve: Curve, samples: list, tol: float, near_tol: float) -> 
     ``samples`` are three consecutive samples; the minimum is searched over both pieces
     (parameter ``tau`` in ``[-1, 0]`` on the first, ``[0, 1]`` on the second).
     """
-    values = {n: np.array([float(getattr(p.m, n)) for p in samples]) for n in MINIMA}
+    values = {n: np.array([float(getattr(p.m, n)) for p in samples]) for n in MINIMA + ("p",)}
     names = [n for n, v in values.items() if len(locate.candidates(v, near_tol))]
     if not names:
         return []
@@ -165,9 +196,12 @@ def minimum_events(curve: Curve, samples: list, tol: float, near_tol: float) -> 
     out = []
     for name in names:
         start = (0.0, values[name][1])
-        found = locate.locate_minimum(
-            param, name, start, tol, near_tol, XTOL, lambda u: polish_type_b(curve, u)
-        )
+        if name == "p":
+            found = locate.locate_platform_minimum(param, start, tol, near_tol, XTOL)
+        else:
+            found = locate.locate_minimum(
+                param, name, start, tol, near_tol, XTOL, lambda u: polish_type_b(curve, u)
+            )
         if found is not None:
             piece, lam = where(found.tau)
             out.append(_event(curve, found, piece.arc(lam)))
@@ -217,7 +251,9 @@ def merge(events: list, length: float, near_tol: float = sc.NEAR_TOL) -> list:
     measure is kept (:func:`sccli.core.locate.dedupe`). A near-Type-B minimum right beside an exact
     S1 event on the same chains (within :data:`BESIDE` of the length scale) is the same place
     seen by a second test: it is folded into the S1 event as a note ("close to Type B"), so
-    one place gives one row.
+    one place gives one row; so is a P point that an S2 beside it explains
+    (:func:`sccli.core.locate.fold_platform`).
     """
     out = locate.dedupe(events, lambda e: e.arc, 1e-6 * length)
-    return locate.fold_beside_s1(out, [e.arc for e in out], BESIDE * length, near_tol)
+    out = locate.fold_beside_s1(out, [e.arc for e in out], BESIDE * length, near_tol)
+    return locate.fold_platform(out, [e.arc for e in out], BESIDE * length, near_tol)

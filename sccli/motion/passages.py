@@ -4,7 +4,10 @@ Test functions (the classifier's, DESIGN section 2), on the samples:
 
 * S1: a sign change of ``nu_0 = det J_theta`` while ``nu != 0``;
 * S2: a local minimum of the scale-free measure ``sc.measures(...).s`` below ``near_tol``;
-* S3/S4 (Type B): a local minimum of the scale-free ``nu`` measure below ``near_tol``.
+* S3/S4 (Type B): a local minimum of the scale-free ``nu`` measure below ``near_tol``;
+* P (platform singularity, ``D_p phi`` loses rank, outside S1-S4): a sign change of
+  ``p_det`` or a local minimum of the ``p`` measure below ``near_tol``; a P point that an S2
+  beside it explains is folded into the S2 (:func:`sccli.core.locate.fold_platform`).
 
 Between samples the trajectory is the cubic Hermite interpolant of ``q`` and ``qdot``
 (error O(h^4), matching RK4). Location (Brent's method for roots, bounded Brent for minima),
@@ -20,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from sccli.core import locate, sc
-from sccli.core.locate import BESIDE, fold_beside_s1
+from sccli.core.locate import BESIDE, fold_beside_s1, fold_platform
 
 #: Location tolerances in time (s): sign changes, minima.
 ROOT_XTOL = 1e-13
@@ -64,6 +67,7 @@ class Passage:
             "chains": list(p.chains),
             "measure": p.measure,
             "note": self.note,
+            **sc.platform_fields(p),
         }
 
 
@@ -81,7 +85,7 @@ def hermite(t, q, qdot, k: int, tau: float):
 
 
 def find_passages(mechanism, path, t, q, qdot, tol=sc.TOL, near_tol=sc.NEAR_TOL) -> list[Passage]:
-    """All S1 passages, S2 and Type B (near-)points along the samples, in time order."""
+    """All S1 passages, S2, Type B and P (near-)points along the samples, in time order."""
     if len(t) < 2:
         return []
     lin = sc.linearize(mechanism, path, q)
@@ -105,13 +109,21 @@ def find_passages(mechanism, path, t, q, qdot, tol=sc.TOL, near_tol=sc.NEAR_TOL)
                 param(t[k], t[k + 1]), locate.nu0, tol, near_tol, test, ROOT_XTOL
             )
         )
-    for name in locate.MINIMA:
+    for k in np.flatnonzero(m.p_det[:-1] * m.p_det[1:] < 0):  # never for NaN (not square)
+        test = "sign change of p_det"
+        where = param(t[k], t[k + 1])
+        found.append(locate.locate_platform_root(where, tol, near_tol, test, ROOT_XTOL))
+    for name in locate.MINIMA + ("p",):
         values = np.asarray(getattr(m, name), dtype=float)
         for k in locate.candidates(values, near_tol):
             where = param(t[k - 1], t[k + 1])
             start = (float(t[k]), values[k])
-            found.append(locate.locate_minimum(where, name, start, tol, near_tol, MIN_XTOL))
+            if name == "p":
+                found.append(locate.locate_platform_minimum(where, start, tol, near_tol, MIN_XTOL))
+            else:
+                found.append(locate.locate_minimum(where, name, start, tol, near_tol, MIN_XTOL))
     passages = [Passage(f.tau, *at(f.tau), f.point) for f in found if f is not None]
     passages = locate.dedupe(passages, lambda e: e.t, GAP)
     window = BESIDE * (t[-1] - t[0])
-    return fold_beside_s1(passages, [e.t for e in passages], window, near_tol)
+    passages = fold_beside_s1(passages, [e.t for e in passages], window, near_tol)
+    return fold_platform(passages, [e.t for e in passages], window, near_tol)

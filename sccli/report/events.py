@@ -19,15 +19,25 @@ EVENT_MEANING = {
     "S2": "active joints pause while the output link moves",
     "S3": "bifurcation I (path-dependent), nu = 0: tracking stalls here; {chains} at a limit",
     "S4": "bifurcation II (path-independent), nu = 0: tracking stalls here; {chains} at limits",
+    "P": (
+        "platform singularity (D_p phi loses rank; nu regular, tracking goes on): with the"
+        " motors locked the platform can move along {direction}; holding torque unbounded"
+        " unless the load is balanced along that direction ({chains} constraints dependent)"
+    ),
 }
 
 
 def event_meaning(event) -> str:
-    """Plain-words meaning of an event, e.g. "output link pauses and reverses; chain 2 ..."."""
+    """Plain-words meaning of an event, e.g. "output link pauses and reverses; chain 2 ...".
+
+    ``event`` has ``kind``, ``chains``, ``near``, ``measure``, ``note`` and, for ``P``,
+    ``direction`` (the singular twist).
+    """
     chains = list(event.chains)
     words = ("chain " if len(chains) == 1 else "chains ") + ", ".join(map(str, chains))
     verb = "reconfigures" if len(chains) == 1 else "reconfigure"
-    text = EVENT_MEANING[event.kind].format(chains=words, verb=verb)
+    direction = "twist (" + ", ".join(f"{x:.4g}" for x in getattr(event, "direction", ())) + ")"
+    text = EVENT_MEANING[event.kind].format(chains=words, verb=verb, direction=direction)
     if event.near:
         name = MEANING[event.kind].split(":")[0]
         text = f"close to {name} (measure {event.measure:.3g}): {text}"

@@ -15,6 +15,7 @@ MEANING = {
     "S2": "dual instantaneous self-motion: the active joints pause while the output link moves",
     "S3": "bifurcation I (path-dependent): nu = 0, tracking stalls or needs a branch decision",
     "S4": "bifurcation II (path-independent): nu = 0, tracking stalls or needs a branch decision",
+    "P": "platform singularity: D_p phi loses rank, the locked motors do not hold the platform",
 }
 
 

@@ -36,6 +36,7 @@ KIND_STYLE = {
     "S2": (OKABE_ITO["blue"], "s"),
     "S3": (OKABE_ITO["purple"], "D"),
     "S4": (OKABE_ITO["black"], "X"),
+    "P": (OKABE_ITO["sky"], "^"),
     "regular": (OKABE_ITO["green"], "."),
 }
 #: The colour of the path and of highlighted (singular) chains.

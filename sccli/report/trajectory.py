@@ -109,8 +109,8 @@ def track_tables(summary: dict):
             "closest return to start", f"t = {back['t']:.4g} s, |dq| = {back['distance']:.3g}"
         )
     events = Table(title="singular points passed", title_justify="left")
-    for col in ("t (s)", "kind", "s", "chains", "sdot", "max |thetadot|", "measure"):
-        events.add_column(col, justify="right", overflow="fold")
+    for col in ("t (s)", "kind", "s", "chains", "sdot", "max |thetadot|", "measure", "note"):
+        events.add_column(col, justify="right" if col != "note" else "left", overflow="fold")
     for e in summary["events"]:
         events.add_row(
             f"{e['t']:.6f}",
@@ -120,8 +120,19 @@ def track_tables(summary: dict):
             f"{e['sdot']:.2e}",
             f"{max(abs(x) for x in e['thetadot']):.4g}",
             f"{e['measure']:.2e}",
+            escape(passage_note(e)),
         )
     return Group(head, events) if summary["events"] else head
+
+
+def passage_note(e: dict) -> str:
+    """The table's note of a passage: for a platform singularity (``P``) the twist the
+    platform can make with the motors locked, then the passage's own note."""
+    parts = [e.get("note", "")]
+    if "direction" in e:
+        twist = ", ".join(f"{x:.3g}" for x in e["direction"])
+        parts.insert(0, f"platform free along twist ({twist}), locked-motor torque unbounded")
+    return "; ".join(p for p in parts if p)
 
 
 def compare_dict(comparison, scenario) -> dict:
