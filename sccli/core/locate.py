@@ -47,8 +47,8 @@ TYPE_B = ("S3", "S4")
 #: Distance along the curve or run, relative to its extent, within which events are "beside".
 BESIDE = 1e-2
 #: Central-difference step of :func:`touch`, relative to the parameter's interval: balances
-#: the truncation error (~ step^2) against roundoff (~ 1e-16 / step) of the slope of ``p_det``.
-TOUCH_STEP = 1e-5
+#: the truncation error (~ step^4) against roundoff (~ 1e-16 / step) of the slope of ``p_det``.
+TOUCH_STEP = 3e-4
 
 
 @dataclass(frozen=True)
@@ -213,18 +213,19 @@ def touch(param: Param, tau: float, xtol: float = XTOL) -> float:
 
     Where ``p_det`` changes sign close by (a crossing) its root is taken; where it only
     touches zero (a double zero: ``p`` ~ ``(tau - tau*)^2``, which function values locate
-    only to ~1e-8) the simple root of its slope, by central differences of step
+    only to ~1e-8) the simple root of its slope, by fourth-order central differences of step
     :data:`TOUCH_STEP` of the interval. ``tau`` is kept when neither brackets a root
     within 1e-3 of the interval, or ``D_p phi`` is not square.
     """
     span = param.hi - param.lo
     h = TOUCH_STEP * span
-    lo, hi = max(param.lo + h, tau - 1e-3 * span), min(param.hi - h, tau + 1e-3 * span)
+    lo, hi = max(param.lo + 2 * h, tau - 1e-3 * span), min(param.hi - 2 * h, tau + 1e-3 * span)
     if not lo < tau < hi or not np.isfinite(p_det(param.at(tau))):
         return tau
 
-    def slope(x):
-        return (p_det(param.at(x + h)) - p_det(param.at(x - h))) / (2 * h)
+    def slope(x):  # fourth-order central difference: truncation ~ h^4
+        f = [p_det(param.at(x + k * h)) for k in (-2, -1, 1, 2)]
+        return (f[0] - 8 * f[1] + 8 * f[2] - f[3]) / (12 * h)
 
     from scipy.optimize import brentq
 
