@@ -78,8 +78,9 @@ def map_command(
     """Map where a planar mechanism can reach and where it is singular.
 
     One panel per working-mode combination: the reachable region, the locus
-    det J_theta = 0 (S1, S3, S4 happen here), the locus det D_p phi = 0 (S2 happens
-    here when the path is normal to the rods), and an optional path with its events.
+    det J_theta = 0 (S1, S3, S4 happen here), the locus det D_p phi = 0 (platform
+    singularities P happen where the path meets it, S2 where the path is normal to the
+    rods there), and an optional path with its events.
     """
     from sccli.core import workspace
     from sccli.report.map_plot import plot_map

@@ -69,6 +69,8 @@ class CurveSamples:
         Theta measures per chain.
     s, nu : ndarray, shape (N,)
         The ``s`` and ``nu`` measures.
+    p : ndarray, shape (N,)
+        The platform measure (:func:`sccli.core.sc.measures`).
     """
 
     q: np.ndarray
@@ -76,6 +78,7 @@ class CurveSamples:
     theta: np.ndarray
     s: np.ndarray
     nu: np.ndarray
+    p: np.ndarray | None = None
 
 
 @dataclass(frozen=True)
@@ -209,12 +212,12 @@ def _result(samples, events, terms, note, q_start, settings) -> ClassifyResult:
         curve = CurveSamples(
             np.array([p.q for p in samples]), np.array([p.arc for p in samples]),
             np.array([p.m.theta for p in samples]), np.array([float(p.m.s) for p in samples]),
-            np.array([float(p.m.nu) for p in samples]),
+            np.array([float(p.m.nu) for p in samples]), np.array([float(p.m.p) for p in samples]),
         )  # fmt: skip
     else:
         n1 = len(q_start)
         curve = CurveSamples(np.zeros((0, n1)), np.zeros(0), np.zeros((0, n1 - 1)),
-                             np.zeros(0), np.zeros(0))  # fmt: skip
+                             np.zeros(0), np.zeros(0), np.zeros(0))  # fmt: skip
     message = "; ".join(t.message for t in terms)
     closed = any(t.status == "closed" for t in terms)
     return ClassifyResult(events, curve, status, message, closed, note, terms, q_start, settings)

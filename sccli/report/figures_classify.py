@@ -94,13 +94,9 @@ def _reach_box(mechanism, margin=0.25):
 
 
 def _kind_legend(ax, marked) -> None:
-    from matplotlib.lines import Line2D
-
-    handles, labels = ax.get_legend_handles_labels()
-    for kind in dict.fromkeys(m["kind"] for m in marked):
-        handles.append(Line2D([], [], **style.kind_style(kind)))
-        labels.append(kind)
-    ax.legend(handles, labels, loc="upper right", fontsize=7)
+    handles, _ = ax.get_legend_handles_labels()
+    handles += style.kind_handles(m["kind"] for m in marked)
+    ax.legend(handles=handles, loc="upper right", fontsize=7)
 
 
 def plot_classify_measures(mechanism, path, result, out, fmt=None, title=None):
@@ -117,6 +113,9 @@ def plot_classify_measures(mechanism, path, result, out, fmt=None, title=None):
     series += [("s-measure", np.asarray(c.s, float), {"color": "#444444", "ls": "--", "lw": 1.1}),
                ("nu-measure", np.asarray(c.nu, float), {"color": "#444444", "ls": ":",
                                                        "lw": 1.3})]  # fmt: skip
+    if c.p is not None:  # the platform measure, in the P colour
+        series.append(("p-measure (D_p phi)", np.asarray(c.p, float),
+                       {"color": style.KIND_STYLE["P"][0], "ls": "-.", "lw": 1.1}))  # fmt: skip
     lowest = 1.0
     for k, (label, values, kw) in enumerate(series):
         x, y = _with_events(arc, values, events, k, theta.shape[1])
@@ -150,7 +149,7 @@ def plot_classify_measures(mechanism, path, result, out, fmt=None, title=None):
 
 
 def _with_events(arc, values, events, k, n):
-    """Series ``k`` (chains ``0..n-1``, then ``s``, then ``nu``) with the events' located
+    """Series ``k`` (chains ``0..n-1``, then ``s``, ``nu``, ``p``) with the events' located
     values inserted, so each dip reaches the event it belongs to."""
     x, y = list(arc), list(values)
     for ev in events:
@@ -161,6 +160,8 @@ def _with_events(arc, values, events, k, n):
             value = m.get("s", ev["measure"])
         elif k == n + 1 and ev["kind"] in ("S3", "S4"):
             value = m.get("nu", ev["measure"])
+        elif k == n + 2 and ev["kind"] == "P":
+            value = m.get("p", ev["measure"])
         else:
             continue
         x.append(ev["arc"])

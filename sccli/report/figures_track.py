@@ -97,7 +97,8 @@ def plot_joint_curves(mechanism, path, run, out, fmt=None, title=None) -> Figure
         ax.set_ylabel(f"{sym}_2 (deg)")
         ax.set_title(f"{name}-joint space")
         ax.set_aspect("equal", adjustable="datalim")
-    axes[0, 0].legend(loc="best")
+    handles, _ = axes[0, 0].get_legend_handles_labels()
+    axes[0, 0].legend(handles=handles + style.kind_handles(e["kind"] for e in events), loc="best")
     fig.suptitle(title or style.title(mechanism, path, "path-induced curve (Fig. 3)"))
     fig.tight_layout()
     return _save(fig, out, fmt, marked)
@@ -133,7 +134,8 @@ def plot_frames(mechanism, path, run, out, fmt=None, title=None, count=12) -> Fi
     poses = path.gamma(q[picks, 0])
     limits = mechanism_limits(mechanism, poses, q[picks, 1:])
     style.workspace_axes(ax, limits)
-    ax.legend(loc="upper right")
+    handles, _ = ax.get_legend_handles_labels()
+    ax.legend(handles=handles + style.kind_handles(m["kind"] for m in marked), loc="upper right")
     ax.set_title(title or style.title(mechanism, path, f"motion, {count} frames (Fig. 4)"),
                  fontsize=9)  # fmt: skip
     fig.tight_layout()

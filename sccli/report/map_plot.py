@@ -2,7 +2,7 @@
 
 Each panel shades the reachable region, draws every chain's reach boundary (thin,
 dashed, chain colour), the locus ``det J_theta = 0`` (thick, S1 colour) and the locus
-``det D_p phi = 0`` (S2 colour), and overlays an optional path with its events.
+``det D_p phi = 0`` (S2 colour; platform singularities P lie on it), and overlays an optional path with its events.
 The loci are extracted with contourpy (matplotlib's own contouring engine) and
 returned, together with the events as marked, so callers and tests can check them.
 """
@@ -138,7 +138,8 @@ def plot_map(wmap, mechanism, out, path=None, events=(), start=None, fmt=None, t
         if start is not None and start_modes == tuple(combo):
             draw_mechanism(ax, mechanism, *start, labels=True)
         for ev in events:
-            singular = set(ev.get("chains", ())) if ev["kind"] != "S2" else set()
+            # S2 and P leave every chain in its working mode: the point lies in one panel
+            singular = set(ev.get("chains", ())) if ev["kind"] not in ("S2", "P") else set()
             if not _matches(ev.get("modes"), singular, combo):
                 continue
             label = style.event_label(ev)
@@ -163,7 +164,7 @@ def plot_map(wmap, mechanism, out, path=None, events=(), start=None, fmt=None, t
         ax.set_xlabel("x (m)")
     for ax in axes[:, 0]:
         ax.set_ylabel("y (m)")
-    _legend(fig, axes.flat[0], path is not None)
+    _legend(fig, axes.flat[0], path is not None, [e["kind"] for e in result.events])
     text = title or style.title(mechanism, path, "singularity map")
     if len(wmap.fixed):
         text += "\nplatform orientation fixed at " + ", ".join(f"{v:.4g}" for v in wmap.fixed)
@@ -178,7 +179,7 @@ def plot_map(wmap, mechanism, out, path=None, events=(), start=None, fmt=None, t
     return result
 
 
-def _legend(fig, ax, with_path: bool) -> None:
+def _legend(fig, ax, with_path: bool, kinds=()) -> None:
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
 
@@ -192,11 +193,12 @@ def _legend(fig, ax, with_path: bool) -> None:
             lw=1.6,
             marker=".",
             markersize=3,
-            label="det D_p phi = 0, dotted where it only touches 0 (S2 if the path is normal"
-            " to the rods)",
+            label="det D_p phi = 0, dotted where it only touches 0 (P where the path meets it;"
+            " S2 if the path is normal to the rods there)",
         ),
         Line2D([], [], color=style.GREY, ls="--", lw=0.8, label="reach of one chain"),
     ]
     if with_path:
         handles.append(Line2D([], [], color=style.PATH_COLOR, lw=1.0, label="path"))
+    handles += style.kind_handles(kinds)
     fig.legend(handles=handles, loc="lower center", ncol=3, fontsize=7, frameon=False)

@@ -106,6 +106,19 @@ def kind_style(kind: str, near: bool = False) -> dict:
     }
 
 
+#: Legend text of each kind's marker (hollow markers are the near-kinds).
+KIND_LEGEND = {"P": "P (platform singularity)"}
+
+
+def kind_handles(kinds) -> list:
+    """Legend handles, one marker per kind in ``kinds`` (in order, each once)."""
+    from matplotlib.lines import Line2D
+
+    return [
+        Line2D([], [], label=KIND_LEGEND.get(k, k), **kind_style(k)) for k in dict.fromkeys(kinds)
+    ]
+
+
 def event_label(event) -> str:
     """``S1 (chain 1)``, ``near-S2`` ...: how an event is written on a figure."""
     kind = _get(event, "kind")

@@ -15,6 +15,7 @@ import numpy as np
 from rich.console import Group
 from rich.markup import escape
 from rich.table import Table
+from rich.text import Text
 
 from sccli.report.files import to_json, write_set
 
@@ -109,9 +110,12 @@ def track_tables(summary: dict):
             "closest return to start", f"t = {back['t']:.4g} s, |dq| = {back['distance']:.3g}"
         )
     events = Table(title="singular points passed", title_justify="left")
-    for col in ("t (s)", "kind", "s", "chains", "sdot", "max |thetadot|", "measure", "note"):
-        events.add_column(col, justify="right" if col != "note" else "left", overflow="fold")
+    for col in ("t (s)", "kind", "s", "chains", "sdot", "max |thetadot|", "measure"):
+        events.add_column(col, justify="right", overflow="fold")
+    notes = Text()
     for e in summary["events"]:
+        if passage_note(e):
+            notes.append(f"t = {e['t']:.6f} s, {e['label']}: {passage_note(e)}\n")
         events.add_row(
             f"{e['t']:.6f}",
             e["label"],
@@ -120,14 +124,13 @@ def track_tables(summary: dict):
             f"{e['sdot']:.2e}",
             f"{max(abs(x) for x in e['thetadot']):.4g}",
             f"{e['measure']:.2e}",
-            escape(passage_note(e)),
         )
-    return Group(head, events) if summary["events"] else head
+    return Group(head, events, notes) if summary["events"] else head
 
 
 def passage_note(e: dict) -> str:
-    """The table's note of a passage: for a platform singularity (``P``) the twist the
-    platform can make with the motors locked, then the passage's own note."""
+    """The note printed below the table for a passage: for a platform singularity (``P``)
+    the twist the platform can make with the motors locked, then the passage's own note."""
     parts = [e.get("note", "")]
     if "direction" in e:
         twist = ", ".join(f"{x:.3g}" for x in e["direction"])
