@@ -129,6 +129,7 @@ def five_bar_rows(ex: Example) -> list[tuple[str, str, str]]:
             f"({', '.join(f'{x:+.3f}' for x in e['thetadot'])}) rad/s, sdot = {e['sdot']:+.3f} m/s",
             "agrees approximately (near-S2: small, not zero, joint speeds)",
         ))  # fmt: skip
+    rows += platform_rows(ex, evs)
     rows.append((
         "The system errors decay (Fig. 5; eq. 19: asymptotically stable at regular and S1 points)",
         f"|eta| = {norm[0]:.2g} at t = 0, below 1e-6 from t = {settle_time(tr.t, norm, 1e-6):.2f}"
@@ -138,6 +139,39 @@ def five_bar_rows(ex: Example) -> list[tuple[str, str, str]]:
         "agrees" if tr.max_eta_after_transient < 1e-6 else "differs",
     ))  # fmt: skip
     return rows
+
+
+def platform_rows(ex: Example, evs: list[dict]) -> list[tuple[str, str, str]]:
+    """The platform singularities (kind P) the five-bar run meets, which the paper omits.
+
+    Closed form: with ``a = l`` the elbow circles touch only at the origin, so both elbows
+    meet there, the rods are collinear and ``D_p phi`` is singular, exactly where
+    ``|p| = m``: on the 135 deg line at the roots of ``|gamma(s)| = m``.
+    """
+    m = float(ex.mechanism.legs.rod[0])
+    start, direction = np.asarray(ex.path.gamma(0.0)), np.asarray(ex.path.tangent(0.0))
+    roots = np.sort(np.roots([direction @ direction, 2 * start @ direction, start @ start - m**2]))
+    ps = [e for e in evs if e["kind"] == "P"]
+    cl = [e for e in ex.classify.events if e.kind == "P"]
+    found = sorted({round(e.s, 8) for e in cl})
+    gap = max(min(abs(e.s - r) for e in cl) for r in roots) if cl else np.inf
+    passes = "; ".join(
+        f"t = {e['t']:.3f} s at s = {e['s']:.6f}, |p| - m = "
+        f"{np.linalg.norm(ex.path.gamma(e['s'])) - m:.1e} m, singular direction "
+        f"({', '.join(f'{x:+.3f}' for x in e['direction'])})"
+        for e in ps
+    )
+    return [(
+        "Not in the paper: where both rods are collinear (both elbows at the origin, |p| = m) "
+        "D_p phi is singular, a platform (direct-kinematic, Type II) singularity outside "
+        "S1-S4: nu stays regular, tracking goes on, but with the motors locked the platform "
+        "can move and the torque to hold a load is unbounded",
+        f"the run meets {len(ps)} (kind P): {passes or 'none'}; classify finds P at s = "
+        f"{', '.join(f'{s:.8f}' for s in found)} against the closed form |gamma(s)| = m, "
+        f"s = {', '.join(f'{r:.8f}' for r in roots)} (largest gap {gap:.1e})",
+        "the paper's run meets two platform singularities; the paper does not mention them"
+        if len(found) == 2 and gap < 1e-9 else "differs",
+    )]  # fmt: skip
 
 
 def hexa_rows(ex: Example) -> list[tuple[str, str, str]]:

@@ -46,7 +46,8 @@ FIVE_BAR = {
         "passive angle is 0 (chain extended)."),
     "five_bar_fig4_frames": (ft.plot_frames, "Fig. 4",
         "Stroboscopic frames along the line; at each event the singular chain in the kind's "
-        "colour (S1 vermillion: extended chain; near-S2 blue: rods nearly aligned)."),
+        "colour (S1 vermillion: extended chain; near-S2 blue: rods nearly aligned; P sky blue: "
+        "both rods collinear through the origin, a platform singularity)."),
     "five_bar_fig5_errors": (ft.plot_errors, "Fig. 5",
         "System errors |eta_i(t)| on a log scale, from the off-manifold start."),
     "five_bar_fig7_histories": (ft.plot_histories, "(as Fig. 7, for the five-bar)",
