@@ -200,7 +200,12 @@ def _fold(events):
 
 @pytest.mark.parametrize(
     ("s2_near", "p_near", "rows"),
-    [(False, False, ["S2"]), (False, True, ["S2"]), (True, True, ["S2"]), (True, False, ["S2", "P"])],
+    [
+        (False, False, ["S2"]),
+        (False, True, ["S2"]),
+        (True, True, ["S2"]),
+        (True, False, ["S2", "P"]),
+    ],
 )
 def test_fold_rules(s2_near, p_near, rows):
     out = _fold([_Ev(1.0, "S2", s2_near, 0.0), _Ev(1.001, "P", p_near, 1e-3)])

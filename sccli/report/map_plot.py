@@ -2,7 +2,8 @@
 
 Each panel shades the reachable region, draws every chain's reach boundary (thin,
 dashed, chain colour), the locus ``det J_theta = 0`` (thick, S1 colour) and the locus
-``det D_p phi = 0`` (S2 colour; platform singularities P lie on it), and overlays an optional path with its events.
+``det D_p phi = 0`` (S2 colour; platform singularities P lie on it), and overlays an
+optional path with its events.
 The loci are extracted with contourpy (matplotlib's own contouring engine) and
 returned, together with the events as marked, so callers and tests can check them.
 """
