@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -34,6 +36,9 @@ def arm_rod_in_axis_plane(mechanism, path, q, chain):
 def test_classify_meets_only_s1_each_on_one_chain(hexa):
     result = classify(hexa.mechanism, hexa.path, hexa.q0)
     assert result.closed and result.events
+    # platform singularities are only near (test_platform.py checks them by a rank test)
+    assert all(e.near for e in result.events if e.kind == "P")
+    result = replace(result, events=[e for e in result.events if e.kind != "P"])
     for e in result.events:
         assert (e.kind, e.relation, e.near, len(e.chains)) == ("S1", "A", False, 1)
         assert arm_rod_in_axis_plane(hexa.mechanism, hexa.path, e.q, e.chains[0] - 1) < 1e-9
@@ -48,7 +53,8 @@ def test_track_passes_only_s1_with_small_error_and_realistic_speeds(hexa, hexa_r
     r = hexa_run
     assert r.status == "completed"
     assert r.t[-1] == pytest.approx(10.0)
-    passages = r.events
+    assert all(e.point.near for e in r.events if e.point.kind == "P")  # near-P only
+    passages = [e for e in r.events if e.point.kind != "P"]
     assert passages and all(e.point.kind == "S1" and not e.point.near for e in passages)
     after = r.t > r.transient
     assert np.abs(r.eta[after]).max() < 1e-9
