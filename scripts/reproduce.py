@@ -26,7 +26,8 @@ sys.path[:0] = [str(HERE), str(HERE.parent)]
 
 import paper_claims  # noqa: E402
 
-from sccli import __version__, workspace  # noqa: E402
+from sccli import __version__  # noqa: E402
+from sccli.core import workspace  # noqa: E402
 from sccli.report import figures_track as ft  # noqa: E402
 from sccli.report.animate import animate  # noqa: E402
 from sccli.report.figures_classify import (  # noqa: E402

@@ -269,3 +269,25 @@ def test_no_exact_platform_singularity_where_the_rank_test_finds_none(name):
         assert sc.TOL <= e.measure < sc.NEAR_TOL
         k = int(np.argmin(np.abs(r.curve.arc - e.arc)))
         assert e.measure <= r.curve.p[max(k - 1, 0) : k + 2].min() + 1e-12
+
+
+# --- figures: P markers where |p| = m, a legend entry ---------------------------------------
+
+
+def test_figures_mark_platform_singularities_with_a_legend_entry(tmp_path, paper):
+    from sccli.core import workspace
+    from sccli.report import style
+    from sccli.report.figures_classify import events_for_map, plot_classify_path
+    from sccli.report.map_plot import plot_map
+
+    sc_, r = paper
+    fig = plot_classify_path(sc_.mechanism, sc_.path, r, tmp_path / "c.png")
+    ps = [m for m in fig.events if m["kind"] == "P"]
+    assert len(ps) == 2 and all(abs(np.linalg.norm(m["xy"]) - M) < 1e-9 for m in ps)
+    wmap = workspace.workspace_map(sc_.mechanism, resolution=60)
+    marks = events_for_map(sc_.mechanism, sc_.path, r)
+    drawn = plot_map(wmap, sc_.mechanism, tmp_path / "m.png", path=sc_.path, events=marks)
+    assert len([e for e in drawn.events if e["kind"] == "P"]) == 2  # in their modes' panel
+    labels = [h.get_label() for h in style.kind_handles(["S1", "P", "S1"])]
+    assert labels == ["S1", "P (platform singularity)"]
+    assert style.kind_handles(["P"])[0].get_marker() == style.KIND_STYLE["P"][1]

@@ -89,5 +89,7 @@ def _workspace_panel(ax, mechanism, path, t, q, events, count, resolution):
     ax.set_aspect("equal")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
-    ax.legend(loc="upper right", fontsize=7)
+    handles, _ = ax.get_legend_handles_labels()
+    handles += style.kind_handles(ev["kind"] for ev in events)
+    ax.legend(handles=handles, loc="upper right", fontsize=7)
     ax.set_title("motion along the line, singular chains at the events", fontsize=9)
