@@ -291,3 +291,25 @@ def test_figures_mark_platform_singularities_with_a_legend_entry(tmp_path, paper
     labels = [h.get_label() for h in style.kind_handles(["S1", "P", "S1"])]
     assert labels == ["S1", "P (platform singularity)"]
     assert style.kind_handles(["P"])[0].get_marker() == style.KIND_STYLE["P"][1]
+
+
+def test_3rpr_platform_singularity_where_the_legs_are_concurrent():
+    """A 3-RPR turned to 90 deg: the platform singularity is where the three leg lines (through
+    ``B_k`` and ``P_k``) meet in one point ``C``, and the free twist is a rotation about ``C``."""
+    sc_ = load_scenario("rpr3_turn", ["path.orientation.to=90deg"])
+    mech, path = sc_.mechanism, sc_.path
+    r = classify(mech, path, sc_.q0, Settings(**sc_.classify_options))
+    ps = p_events(r)
+    assert len(ps) == 1 and not ps[0].near
+    e = ps[0]
+    pose = np.asarray(path.gamma(e.s))
+    pts, base = mech.points(pose), mech.legs.base
+    d = pts - base
+    normal = np.stack([-d[:, 1], d[:, 0]], axis=-1) / np.linalg.norm(d, axis=-1)[:, None]
+    c = np.linalg.solve(normal[:2], np.einsum("ij,ij->i", normal[:2], base[:2]))
+    assert abs(normal[2] @ (c - base[2])) < 1e-9  # the third line passes through C too
+    vx, vy, omega = e.direction  # v = omega x (origin - C)
+    assert np.allclose([vx, vy], omega * np.array([-(pose[1] - c[1]), pose[0] - c[0]]), atol=1e-7)
+    tr = track(mech, path, sc_.q0, sc_.track_settings, *sc_.tolerances)
+    passed = [x for x in tr.events if x.point.kind == "P"]
+    assert len(passed) == 1 and abs(passed[0].q[0] - e.s) < 1e-8
