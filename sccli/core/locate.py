@@ -89,13 +89,22 @@ def nu0(lin: sc.Linearization) -> float:
 
 
 def measure(lin: sc.Linearization, name: str) -> float:
-    """The scale-free measure ``name`` (``s`` or ``nu``) of :func:`sccli.core.sc.measures`."""
+    """The scale-free measure ``name`` (``s``, ``nu`` or ``p``) of :func:`sccli.core.sc.measures`
+    (``p`` alone by :func:`sccli.core.sc.platform_measures`, which is all it needs)."""
+    if name == "p":
+        return float(sc.platform_measures(lin)[0])
     return float(getattr(sc.measures(lin), name))
 
 
 def p_det(lin: sc.Linearization) -> float:
     """The platform test function: signed determinant of the row-normalised ``D_p phi``."""
-    return float(sc.measures(lin).p_det)
+    return float(sc.platform_measures(lin)[1])
+
+
+def crosses(values) -> bool:
+    """``p_det`` changes sign between consecutive values (never for NaN: not square)."""
+    x = np.asarray(values, dtype=float)
+    return bool(np.any(x[:-1] * x[1:] < 0))
 
 
 def candidates(values: np.ndarray, near_tol: float) -> np.ndarray:

@@ -214,11 +214,19 @@ def measures(lin: Linearization) -> Measures:
     aug = aug / np.sqrt(1.0 + jt_rows**2)[..., None]
     sigma_min = np.linalg.svd(aug, compute_uv=False)[..., -1]
     s_chain = np.abs(js_hat)
+    p, p_det = platform_measures(lin, row)
+    return Measures(theta, null, s_chain, s_chain.max(axis=-1), sigma_min, p, p_det)
+
+
+def platform_measures(lin: Linearization, row: np.ndarray | None = None):
+    """The platform measure ``p`` and ``p_det`` alone (see :class:`Measures`), shapes ``(...)``.
+
+    ``row``: the row norms ``|D_p phi_i|`` if already computed.
+    """
     dp_hat = platform_matrix(lin, row)
     p = np.linalg.svd(dp_hat, compute_uv=False)[..., -1]
     square = dp_hat.shape[-1] == dp_hat.shape[-2]
-    p_det = np.linalg.det(dp_hat) if square else np.full(p.shape, np.nan)
-    return Measures(theta, null, s_chain, s_chain.max(axis=-1), sigma_min, p, p_det)
+    return p, (np.linalg.det(dp_hat) if square else np.full(p.shape, np.nan))
 
 
 def platform_matrix(lin: Linearization, row: np.ndarray | None = None) -> np.ndarray:

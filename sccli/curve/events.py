@@ -180,6 +180,8 @@ def minimum_events(curve: Curve, samples: list, tol: float, near_tol: float) -> 
     """
     values = {n: np.array([float(getattr(p.m, n)) for p in samples]) for n in MINIMA + ("p",)}
     names = [n for n, v in values.items() if len(locate.candidates(v, near_tol))]
+    if locate.crosses([p.m.p_det for p in samples]):  # the sign-change test locates it
+        names = [n for n in names if n != "p"]
     if not names:
         return []
     a, mid, b = samples

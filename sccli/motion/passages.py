@@ -116,6 +116,8 @@ def find_passages(mechanism, path, t, q, qdot, tol=sc.TOL, near_tol=sc.NEAR_TOL)
     for name in locate.MINIMA + ("p",):
         values = np.asarray(getattr(m, name), dtype=float)
         for k in locate.candidates(values, near_tol):
+            if name == "p" and locate.crosses(m.p_det[k - 1 : k + 2]):
+                continue  # a crossing: located by the sign change of p_det above
             where = param(t[k - 1], t[k + 1])
             start = (float(t[k]), values[k])
             if name == "p":
