@@ -313,3 +313,17 @@ def test_3rpr_platform_singularity_where_the_legs_are_concurrent():
     tr = track(mech, path, sc_.q0, sc_.track_settings, *sc_.tolerances)
     passed = [x for x in tr.events if x.point.kind == "P"]
     assert len(passed) == 1 and abs(passed[0].q[0] - e.s) < 1e-8
+
+
+def test_meanings_say_what_the_locked_motors_do(paper):
+    from sccli.report.events import event_meaning
+
+    exact = p_events(paper[1])[0]
+    text = event_meaning(exact)
+    assert "with the motors locked the platform can move along twist (" in text
+    assert "holding torque unbounded unless the load is balanced" in text
+    near = [e for e in run("hexa_paper")[1].events if e.kind == "P"]
+    assert near and all(e.near for e in near)
+    text = event_meaning(near[0])
+    assert text.startswith("close to platform singularity (measure ")
+    assert "held only weakly" in text and "grows like 1/measure" in text

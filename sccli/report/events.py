@@ -24,6 +24,11 @@ EVENT_MEANING = {
         " motors locked the platform can move along {direction}; holding torque unbounded"
         " unless the load is balanced along that direction ({chains} constraints dependent)"
     ),
+    "near-P": (
+        "D_p phi nearly loses rank (nu regular, tracking goes on): with the motors locked the"
+        " platform is held only weakly along {direction}; the torque to hold a load along it"
+        " grows like 1/measure"
+    ),
 }
 
 
@@ -37,7 +42,8 @@ def event_meaning(event) -> str:
     words = ("chain " if len(chains) == 1 else "chains ") + ", ".join(map(str, chains))
     verb = "reconfigures" if len(chains) == 1 else "reconfigure"
     direction = "twist (" + ", ".join(f"{x:.4g}" for x in getattr(event, "direction", ())) + ")"
-    text = EVENT_MEANING[event.kind].format(chains=words, verb=verb, direction=direction)
+    key = "near-P" if event.kind == "P" and event.near else event.kind
+    text = EVENT_MEANING[key].format(chains=words, verb=verb, direction=direction)
     if event.near:
         name = MEANING[event.kind].split(":")[0]
         text = f"close to {name} (measure {event.measure:.3g}): {text}"
