@@ -327,3 +327,14 @@ def test_meanings_say_what_the_locked_motors_do(paper):
     text = event_meaning(near[0])
     assert text.startswith("close to platform singularity (measure ")
     assert "held only weakly" in text and "grows like 1/measure" in text
+
+
+def test_non_finite_d_p_phi_gives_nan_measures_not_an_exception(paper):
+    import dataclasses
+
+    sc_, _ = paper
+    lin = sc.linearize(sc_.mechanism, sc_.path, np.array([sc_.q0, sc_.q0]))
+    bad = lin.d_pose.copy()
+    bad[1, 0, 0] = np.inf
+    p, p_det = sc.platform_measures(dataclasses.replace(lin, d_pose=bad))
+    assert np.isfinite(p[0]) and np.isfinite(p_det[0]) and np.isnan(p[1]) and np.isnan(p_det[1])

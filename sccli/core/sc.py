@@ -221,12 +221,18 @@ def measures(lin: Linearization) -> Measures:
 def platform_measures(lin: Linearization, row: np.ndarray | None = None):
     """The platform measure ``p`` and ``p_det`` alone (see :class:`Measures`), shapes ``(...)``.
 
-    ``row``: the row norms ``|D_p phi_i|`` if already computed.
+    ``row``: the row norms ``|D_p phi_i|`` if already computed. Both are NaN where ``D_p phi``
+    has a non-finite entry; ``p_det`` is NaN unless ``n = dof``.
     """
     dp_hat = platform_matrix(lin, row)
-    p = np.linalg.svd(dp_hat, compute_uv=False)[..., -1]
-    square = dp_hat.shape[-1] == dp_hat.shape[-2]
-    return p, (np.linalg.det(dp_hat) if square else np.full(p.shape, np.nan))
+    shape = dp_hat.shape[:-2]
+    p, p_det = np.full(shape, np.nan), np.full(shape, np.nan)
+    finite = np.isfinite(dp_hat).all(axis=(-2, -1))  # NaN where the mechanism breaks down
+    if finite.any():
+        p[finite] = np.linalg.svd(dp_hat[finite], compute_uv=False)[..., -1]
+        if dp_hat.shape[-1] == dp_hat.shape[-2]:
+            p_det[finite] = np.linalg.det(dp_hat[finite])
+    return p, p_det
 
 
 def platform_matrix(lin: Linearization, row: np.ndarray | None = None) -> np.ndarray:
