@@ -245,7 +245,8 @@ def platform_matrix(lin: Linearization, row: np.ndarray | None = None) -> np.nda
     rows = lin.d_pose / lin.twist_weights
     if row is None:
         row = np.maximum(np.linalg.norm(rows, axis=-1), 1e-300)
-    return rows / row[..., None]
+    with np.errstate(invalid="ignore"):  # inf / inf: NaN, reported as such by the callers
+        return rows / row[..., None]
 
 
 @dataclass(frozen=True)
