@@ -75,6 +75,11 @@ def track_summary(result, scenario, settings) -> dict:
         "max_sdot": float(np.abs(result.qdot[:, 0]).max()),
         "closest_return_to_start": result.closest_return().to_dict(),
     }
+    passages = result.extra.get("branch_passages", [])
+    if passages:  # only runs with run.branch continue/switch that passed a Type B point
+        from sccli.branches.passage import passage_summary
+
+        summary["branch_passages"] = [passage_summary(result, p) for p in passages]
     if result.stall is not None:
         summary["stall"] = result.stall.to_dict()
     return summary
@@ -119,6 +124,14 @@ def track_tables(summary: dict):
     else:
         head.add_row(
             "closest return to start", f"t = {back['t']:.4g} s, |dq| = {back['distance']:.3g}"
+        )
+    for p in summary.get("branch_passages", []):
+        head.add_row(
+            f"branch passage at t = {p['t']:.4g} s",
+            f"{p['kind']} {p['choice']}: branch {p['taken']['branch']} ({p['taken']['sign']:+d}),"
+            f" modes {p['modes_before']} -> {p['modes_after']}, step {p['step']:.3g},"
+            f" max |eta| through {p['max_eta_through']:.3g}"
+            + (f"; {p['note']}" if p["note"] else ""),
         )
     events = Table(title="singular points passed", title_justify="left")
     for col in ("t (s)", "kind", "s", "chains", "sdot", "max |thetadot|", "measure"):
@@ -181,6 +194,10 @@ def compare_table(data: dict) -> Table:
         f" below {lim['damping_region']:g}"
     )
     first = data["first_singular_s"]
+    for row in data["methods"]:
+        for p in row.get("branch_passages", []):
+            caption += (f"\n{row['method']} at t = {p['t']:.4g} s: {p['kind']} {p['choice']},"
+                        f" modes {p['modes_before']} -> {p['modes_after']}")  # fmt: skip
     table = Table(title=f"{data['scenario']}: SC against resolved rate and DLS",
                   title_justify="left", caption=escape(caption))  # fmt: skip
     table.add_column("method", no_wrap=True)
