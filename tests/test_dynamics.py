@@ -328,7 +328,7 @@ def growth(offset):
     near = pose + np.array([0.0, offset])
     theta_near = mech.inverse(near, mech.modes(pose, theta))
     lin = sc.linearize(mech, paths.Line(near, np.array([1.0, 0.0])), np.r_[0.0, theta_near])
-    sigma = float(vd.platform_measure(lin)[0])
+    sigma = vd.platform_measure(lin)[0]
     return float(np.abs(holding_at(mech, sc_.dynamics, near, theta_near)).max()) * sigma, sigma
 
 

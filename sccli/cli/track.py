@@ -171,7 +171,7 @@ def track(
     summary = track_summary(result, sc_, run)
     torques = extra = None
     if dynamics:
-        torques, verdicts, summary["dynamics"] = tor.compute(sc_, run, result, tol, near)
+        torques, verdicts, summary["dynamics"] = tor.compute(sc_, run, result, tol)
         extra = (tor.torque_columns(sc_.mechanism.n), tor.torque_data(torques))
     try:
         paths = write_track(folder, result, summary, extra)

@@ -1,8 +1,10 @@
 """What each singular passage of a run demands of the motors.
 
-The platform measure is ``sigma_p``, the smallest singular value of ``D_p phi`` with each
-row scaled to unit length (twist weighted as in :mod:`sccli.core.sc`); ``v`` its right
-singular vector, the twist the platform could take with the motors locked. ``A^T lambda =
+The platform measure ``sigma_p`` is the core's ``p`` measure
+(:func:`sccli.core.sc.platform_measures`: the smallest singular value of ``D_p phi`` with
+unit rows on the weighted twist); ``v`` is its singular twist
+(:func:`sccli.core.sc.platform_direction`), the motion the platform could make with the
+motors locked. ``A^T lambda =
 -w_net`` has a bounded solution as ``sigma_p -> 0`` only if ``v . w_net -> 0`` (the net
 wrench lies in the range of ``D_p phi^T``, the consistency condition); otherwise
 ``|lambda|`` and the torques grow like ``1 / sigma_p``.
@@ -15,8 +17,8 @@ wrench lies in the range of ``D_p phi^T``, the consistency condition); otherwise
   :data:`CONSISTENT`), and a band ``sigma_p >= delta`` around it demands about
   ``K / delta``.
 
-Until the tracked events carry platform singularities (kind ``P``), :func:`platform_minima`
-finds the local minima of ``sigma_p`` along the samples itself.
+Platform singularities are the tracked run's events of kind ``P`` (located by
+:mod:`sccli.motion.passages`); every event gets a verdict.
 """
 
 from __future__ import annotations
@@ -24,13 +26,11 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.optimize import minimize_scalar
 
 from sccli.core import sc
 from sccli.dynamics import torques as tq
 from sccli.dynamics.rates import flow_acceleration, tangent_rate
 from sccli.motion.controller import sc_rate
-from sccli.motion.passages import hermite
 
 #: ``|v . w_net| / |w_net|`` below this: the wrench is balanced along the singular direction.
 CONSISTENT = 1e-6
@@ -38,9 +38,6 @@ CONSISTENT = 1e-6
 BANDS = (1e-1, 1e-2, 1e-3)
 #: Event kinds judged by the platform measure.
 PLATFORM_KINDS = ("S2", "P")
-#: A platform minimum within this fraction of the run's duration of an S2 / P event is that
-#: event (the two measures reach their minima at slightly different times).
-BESIDE = 1e-2
 
 
 @dataclass(frozen=True)
@@ -93,11 +90,8 @@ class Verdict:
 
 
 def platform_measure(lin: sc.Linearization):
-    """``(sigma_p, v)``: smallest singular value of the row-scaled ``D_p phi`` and its twist."""
-    A = lin.d_pose / lin.twist_weights
-    A = A / np.maximum(np.linalg.norm(A, axis=-1, keepdims=True), 1e-300)
-    _, sv, vt = np.linalg.svd(A)
-    return sv[..., -1], vt[..., -1, :] / lin.twist_weights
+    """``(sigma_p, v)`` at one point (no batch axis): the platform measure and singular twist."""
+    return float(sc.platform_measures(lin)[0]), sc.platform_direction(lin).twist
 
 
 def state_at(mechanism, path, run, t: float, q: np.ndarray):
@@ -120,33 +114,10 @@ def efforts_at(mechanism, path, model, run, t: float, q: np.ndarray):
     return tau[0], lam[0], w_net[0], lin
 
 
-def platform_minima(
-    mechanism, path, t, q, qdot, near_tol=sc.NEAR_TOL
-) -> list[tuple[float, np.ndarray]]:
-    """Local minima of ``sigma_p`` below ``near_tol`` along the samples: ``[(t, q)]``."""
-    lin = sc.linearize(mechanism, path, q)
-    sigma, _ = platform_measure(lin)
-    found = []
-    for k in range(1, len(t) - 1):
-        if sigma[k] <= sigma[k - 1] and sigma[k] < sigma[k + 1] and sigma[k] < near_tol:
-
-            def f(tau, k=k):
-                j = min(max(int(np.searchsorted(t, tau, side="right")) - 1, 0), len(t) - 2)
-                x = hermite(t, q, qdot, j, tau)[0]
-                return float(platform_measure(sc.linearize(mechanism, path, x))[0])
-
-            res = minimize_scalar(f, bounds=(t[k - 1], t[k + 1]), method="bounded",
-                                  options={"xatol": 1e-12})  # fmt: skip
-            j = min(max(int(np.searchsorted(t, res.x, side="right")) - 1, 0), len(t) - 2)
-            found.append((float(res.x), hermite(t, q, qdot, j, res.x)[0]))
-    return found
-
-
 def judge(mechanism, path, model, run, t: float, q, label: str, tol=sc.TOL) -> Verdict:
     """The :class:`Verdict` of a passage at ``(t, q)`` labelled ``label``."""
-    tau, lam, w_net, lin = efforts_at(mechanism, path, model, run, t, q)
-    sigma, v = platform_measure(lin)
-    sigma, v = float(sigma[0]), v[0]
+    tau, lam, w_net, _ = efforts_at(mechanism, path, model, run, t, q)
+    sigma, v = platform_measure(sc.linearize(mechanism, path, np.asarray(q, dtype=float)))
     kind = label.removeprefix("near-")
     peak = float(np.max(np.abs(tau)))
     if kind not in PLATFORM_KINDS:
@@ -184,16 +155,6 @@ def judge(mechanism, path, model, run, t: float, q, label: str, tol=sc.TOL) -> V
     return Verdict(t, label, tau, sigma, consistency, growth, feasible, text, bands, short)
 
 
-def verdicts(
-    mechanism, path, model, run, result, tol=sc.TOL, near_tol=sc.NEAR_TOL
-) -> list[Verdict]:
-    """A :class:`Verdict` for every event of ``result`` and every platform minimum beside them."""
-    out = [judge(mechanism, path, model, run, e.t, e.q, e.point.label, tol) for e in result.events]
-    taken = [e.t for e in result.events if e.point.kind in PLATFORM_KINDS]
-    window = BESIDE * float(result.t[-1] - result.t[0])
-    for t, q in platform_minima(mechanism, path, result.t, result.q, result.qdot, near_tol):
-        if all(abs(t - x) > window for x in taken):
-            lin = sc.linearize(mechanism, path, q)
-            label = "P" if float(platform_measure(lin)[0]) < tol else "near-P"
-            out.append(judge(mechanism, path, model, run, t, q, label, tol))
-    return sorted(out, key=lambda v: v.t)
+def verdicts(mechanism, path, model, run, result, tol=sc.TOL) -> list[Verdict]:
+    """A :class:`Verdict` for every event of ``result`` (S1-S4, S2 and P, near or exact)."""
+    return [judge(mechanism, path, model, run, e.t, e.q, e.point.label, tol) for e in result.events]

@@ -93,14 +93,14 @@ def dynamics_summary(mechanism, path, result, torques, verdicts) -> dict:
     }
 
 
-def compute(scenario, run, result, tol, near_tol):
+def compute(scenario, run, result, tol):
     """``(torques, verdicts, summary block)`` of a tracked run of ``scenario``."""
     from sccli.dynamics import torques as tq
     from sccli.dynamics.verdict import verdicts as judge_all
 
     mech, path, model = scenario.mechanism, scenario.path, scenario.dynamics
     torques = tq.along(mech, path, model, run, result)
-    verdicts = judge_all(mech, path, model, run, result, tol, near_tol)
+    verdicts = judge_all(mech, path, model, run, result, tol)
     return torques, verdicts, dynamics_summary(mech, path, result, torques, verdicts)
 
 
