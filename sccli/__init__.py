@@ -1,11 +1,24 @@
 """sccli: singularity analysis and singularity-consistent tracking for parallel robots.
 
-The package, from the command line down (equation numbers are the paper's). The math modules
-(``core/``, ``mechanisms/``, ``curve/``, ``motion/``) never import those three, do no I/O and
-print nothing; they return result objects with a status and a message.
+The public API (``sccli.__all__``; see :mod:`sccli.api`)::
 
+    import sccli
+
+    sc = sccli.load_scenario("five_bar_paper")      # a name, a YAML path, or a Scenario
+    found = sccli.classify(sc)                      # scp classify: events in the CLI's order
+    run = sccli.track(sc, duration=14)              # scp track (paper eq. 19)
+    found.to_dict(), run.to_dict()                  # the JSON the CLI prints
+
+The names are loaded on first use, so ``import sccli`` (and ``scp --help``) stays light.
+
+The package, from the command line down (equation numbers are the paper's). The math modules
+(``core/``, ``mechanisms/``, ``curve/``, ``motion/``) never import ``cli/``, ``report/`` or
+``spec/``, do no I/O and print nothing; they return result objects with a status and a message.
+
+``api/``
+    The public API above and its result types (one place for each command's JSON document).
 ``cli/``
-    The typer app (``scp``): parses, calls the library, renders; no math.
+    The typer app (``scp``): parses, calls the API, renders; no math.
 ``report/``
     Rich tables, CSV and JSON writers (``files.py``: atomic writes), figures and animations
     (matplotlib imported inside the plotting functions).
@@ -24,15 +37,32 @@ print nothing; they return result objects with a status and a message.
     workspace grids (``scp map``).
 ``spec/``
     YAML -> validated, typed specs; every error names the file and the field.
-
-The library is usable without the command line::
-
-    from sccli.spec import load_scenario
-    from sccli.curve.classify import classify
-
-    scenario = load_scenario("five_bar_paper")
-    result = classify(scenario.mechanism, scenario.path, scenario.q0)
-    [(e.kind, round(e.s, 6), e.chains) for e in result.events]
 """
 
 __version__ = "0.1.0"
+
+__all__ = [
+    "Classification",
+    "Comparison",
+    "Scenario",
+    "SpecError",
+    "Tracking",
+    "__version__",
+    "classify",
+    "compare",
+    "load_scenario",
+    "track",
+]
+
+
+def __getattr__(name: str):
+    """Load the public API on first use (``import sccli`` imports no numpy)."""
+    if name in __all__:
+        import sccli.api
+
+        return getattr(sccli.api, name)
+    raise AttributeError(f"module 'sccli' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))

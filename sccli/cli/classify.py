@@ -23,7 +23,6 @@ from sccli.cli.common import (
     user_errors,
 )
 from sccli.spec import SpecError, load_scenario
-from sccli.spec.fields import Field
 
 FORMATS = ("table", "json", "csv")
 #: Tokens accepted by --fail-on: kinds, relations, and their near- variants.
@@ -83,8 +82,7 @@ def classify(
     sets: SetOption = None,
 ) -> None:
     """List every singularity along the path-induced curve: kind, velocity relation, place."""
-    from sccli.curve.classify import Settings
-    from sccli.curve.classify import classify as run
+    from sccli.api import classify_settings, run_classify
     from sccli.report import events as report
     from sccli.report.files import to_json, write_set
 
@@ -94,12 +92,13 @@ def classify(
         wanted = _fail_tokens(fail_on)
         plot_format = check_plot_format(plot_format, plot)
         sc_ = load_scenario(scenario, sets or [])
-        settings = Settings(**_settings(sc_, direction, tol, near_tol, max_arc))
+        settings = classify_settings(sc_, _CLI, "--", direction=direction, tol=tol,
+                                     near_tol=near_tol, max_arc=max_arc)  # fmt: skip
         folder = Path(out_dir) if out_dir is not None else Path("scp-out") / sc_.name
         if out_dir is not None or plot:
             output_dir(folder)
-    result = run(sc_.mechanism, sc_.path, sc_.q0, settings)
-    data = report.document(result, sc_.name, sc_.mechanism.name, sc_.path.describe())
+    found = run_classify(sc_, settings)
+    result, data = found.result, found.to_dict()
     if out_dir is not None:
         write_set({folder / "events.csv": report.events_csv(result),
                    folder / "classify.json": to_json(data)})  # fmt: skip
@@ -148,21 +147,3 @@ def _fail_tokens(text: str) -> set[str]:
 def _matches(event, wanted: set[str]) -> bool:
     prefix = "near-" if event.near else ""
     return f"{prefix}{event.kind}" in wanted or f"{prefix}{event.relation}" in wanted
-
-
-def _settings(sc_, direction: str, tol, near_tol, max_arc) -> dict:
-    """The scenario's ``classify:`` block, overridden by the command-line options."""
-    from sccli.spec.classify import direction as read_direction
-
-    values = dict(sc_.classify_options)
-    if direction:
-        values["direction"] = read_direction(Field(direction, "--direction", _CLI))
-    for name, value in (("--tol", tol), ("--near-tol", near_tol), ("--max-arc", max_arc)):
-        if value is not None:
-            values[name[2:].replace("-", "_")] = Field(value, name, _CLI).positive()
-    if values["near_tol"] < values["tol"]:
-        raise SpecError(
-            f"{_CLI}: --near-tol: near_tol ({values['near_tol']:g}) must not be below"
-            f" tol ({values['tol']:g})"
-        )
-    return values

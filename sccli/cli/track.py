@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 import time
 from pathlib import Path
 from typing import Annotated
@@ -26,7 +25,7 @@ from sccli.cli.common import (
 )
 from sccli.motion.integrate import INTEGRATORS
 from sccli.report.files import to_json
-from sccli.spec import SpecError, load_scenario
+from sccli.spec import SpecError
 
 Duration = Annotated[float, typer.Option("--duration", help="Seconds (run.duration).")]
 Gain = Annotated[
@@ -63,15 +62,10 @@ class LazyProgress:
 
 
 def _load(scenario: str, sets: list[str], **run):
-    """Scenario and validated run settings, with the run options applied as ``--set``s."""
-    sets = list(sets or [])
-    if run.get("b") is not None:
-        first = load_scenario(scenario, sets)
-        key = "run.b.value" if isinstance(first.run.value.get("b"), dict) else "run.b"
-        sets.append(f"{key}={run.pop('b')!r}")
-    sets += [f"run.{k}={v}" for k, v in run.items() if v is not None]
-    sc_ = load_scenario(scenario, sets)
-    return sc_, sc_.track_settings, sc_.tolerances
+    """Scenario with the run options applied as ``--set run.<name>=...``."""
+    from sccli.api import with_run
+
+    return with_run(scenario, sets or [], **run)
 
 
 def _check_format(fmt: str) -> None:
@@ -103,25 +97,26 @@ def track(
     """Simulate singularity-consistent tracking (paper eq. 19) and write its trajectory.
 
     Writes trajectory.csv and summary.json under --out (with --plot, also the figures)."""
-    from sccli.motion.track import track as run_track
+    from sccli.api import run_track
     from sccli.report.figures_track import plot_track
-    from sccli.report.trajectory import track_summary, track_tables, write_track
+    from sccli.report.trajectory import track_tables, write_track
 
     with user_errors():
         _check_format(fmt)
         plot_format = check_plot_format(plot_format, plot)
         if max_error is not None and not max_error > 0:
             raise SpecError(f"--max-error: expected a positive number, got {max_error:g}")
-        sc_, run, (tol, near) = _load(
+        sc_ = _load(
             scenario, sets, duration=duration, b=b, gain=gain, rate=rate, integrator=integrator
         )
+        run = sc_.track_settings
         folder = output_dir(out_dir or Path("scp-out") / sc_.name)
     progress = LazyProgress(f"tracking {sc_.name}")
     try:
-        result = run_track(sc_.mechanism, sc_.path, sc_.q0, run, tol, near, progress)
+        tracking = run_track(sc_, progress)
     finally:
         progress.close()
-    summary = track_summary(result, sc_, run)
+    result, summary = tracking.result, tracking.to_dict()
     try:
         paths = write_track(folder, result, summary)
         if plot:
@@ -169,38 +164,22 @@ def compare(
     sets: SetOption = None,
 ) -> None:
     """Compare SC with resolved-rate and damped-least-squares tracking of the same path."""
-    from sccli.motion.baselines import Limits
-    from sccli.motion.compare import compare as run_compare
-    from sccli.report.trajectory import compare_dict, compare_table
+    from sccli.api import compare_limits, run_compare
+    from sccli.report.trajectory import compare_table
 
-    options = {
-        "--joint-speed-limit": joint_speed_limit,
-        "--path-tol": path_tol,
-        "--damping": damping,
-        "--damping-region": damping_region,
-    }
     with user_errors():
         _check_format(fmt)
-        for name, value in options.items():
-            if not 0 < value < math.inf:
-                raise SpecError(f"{name}: expected a positive finite number, got {value:g}")
-        if not 0 <= ramp < math.inf:
-            raise SpecError(f"--ramp: expected a finite number >= 0, got {ramp:g}")
-        sc_, run, (tol, near) = _load(
-            scenario, sets, duration=duration, gain=gain, rate=rate, integrator=integrator
-        )
-        if ramp >= run.duration:
-            raise SpecError(
-                f"--ramp: the start ramp ({ramp:g} s) must be shorter than the run"
-                f" ({run.duration:g} s)"
-            )
-    limits = Limits(joint_speed_limit, path_tol, damping, damping_region, ramp)
+        sc_ = _load(scenario, sets, duration=duration, gain=gain, rate=rate, integrator=integrator)
+        limits = compare_limits(
+            sc_, "--", joint_speed_limit=joint_speed_limit, path_tol=path_tol, damping=damping,
+            damping_region=damping_region, ramp=ramp,
+        )  # fmt: skip
     progress = LazyProgress(f"comparing on {sc_.name}")
     try:
-        comparison = run_compare(sc_.mechanism, sc_.path, sc_.q0, run, limits, tol, near, progress)
+        comparison = run_compare(sc_, limits, progress)
     finally:
         progress.close()
-    data = compare_dict(comparison, sc_)
+    data = comparison.to_dict()
     if fmt == "json":
         echo_raw(to_json(data))
     else:

@@ -49,6 +49,16 @@ class Passage:
     point: sc.PointClass
     note: str = ""
 
+    # the point's classification, at the top level as on a classify Event
+    kind = property(lambda self: self.point.kind, doc="``S1`` .. ``S4``.")
+    label = property(lambda self: self.point.label, doc="``S1``, ``near-S2`` ...")
+    relation = property(lambda self: self.point.relation, doc="``A`` or ``B``.")
+    near = property(lambda self: self.point.near, doc="A near-event.")
+    chains = property(lambda self: self.point.chains, doc="1-based chains involved.")
+    measure = property(lambda self: self.point.measure, doc="The deciding measure.")
+    s = property(lambda self: float(self.q[0]), doc="Path parameter at ``t``.")
+    theta = property(lambda self: self.q[1:], doc="Actuator coordinates at ``t``.")
+
     def to_dict(self) -> dict:
         p = self.point
         return {

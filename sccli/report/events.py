@@ -1,4 +1,7 @@
-"""Rendering ``scp classify`` results: rich table, summary line, CSV and JSON documents."""
+"""Rendering ``scp classify`` results: rich table, summary line, CSV, event meanings.
+
+The JSON document is :meth:`sccli.api.Classification.to_dict`.
+"""
 
 from __future__ import annotations
 
@@ -32,14 +35,6 @@ def event_meaning(event) -> str:
         name = MEANING[event.kind].split(":")[0]
         text = f"close to {name} (measure {event.measure:.3g}): {text}"
     return f"{text}; {event.note}" if event.note else text
-
-
-def document(result, scenario: str = "", mechanism: str = "", path: str = "") -> dict:
-    """The ``sccli.classify/1`` JSON document, with each event's meaning."""
-    data = result.to_dict(scenario, mechanism, path)
-    for entry, event in zip(data["events"], result.events, strict=True):
-        entry["meaning"] = event_meaning(event)
-    return data
 
 
 def summary_line(result) -> str:

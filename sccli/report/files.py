@@ -67,16 +67,17 @@ def _umask() -> int:
 
 def to_json(data) -> str:
     """JSON text with numpy values converted and non-finite numbers as null."""
-    return json.dumps(_plain(data), indent=2) + "\n"
+    return json.dumps(plain(data), indent=2) + "\n"
 
 
-def _plain(x):
+def plain(x):
+    """``x`` as plain JSON values: numpy arrays and numbers converted, non-finite as None."""
     if isinstance(x, dict):
-        return {str(k): _plain(v) for k, v in x.items()}
+        return {str(k): plain(v) for k, v in x.items()}
     if isinstance(x, (list, tuple)):
-        return [_plain(v) for v in x]
+        return [plain(v) for v in x]
     if isinstance(x, np.ndarray):
-        return _plain(x.tolist())
+        return plain(x.tolist())
     if isinstance(x, (np.integer,)):
         return int(x)
     if isinstance(x, (float, np.floating)):

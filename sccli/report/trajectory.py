@@ -18,9 +18,6 @@ from rich.table import Table
 
 from sccli.report.files import to_json, write_set
 
-TRACK_SCHEMA = "sccli.track/1"
-COMPARE_SCHEMA = "sccli.compare/1"
-
 
 def csv_columns(n: int) -> list[str]:
     """Column names of ``trajectory.csv`` for ``n`` chains."""
@@ -44,34 +41,6 @@ def trajectory_csv(result) -> str:
     np.savetxt(buffer, data, fmt="%.15g", delimiter=",", header=",".join(csv_columns(n)),
                comments="")  # fmt: skip
     return buffer.getvalue()
-
-
-def track_summary(result, scenario, settings) -> dict:
-    """The ``summary.json`` object."""
-    t_back, d_back = result.closest_return()
-    return {
-        "schema": TRACK_SCHEMA,
-        "scenario": scenario.name,
-        "mechanism": scenario.mechanism.name,
-        "path": scenario.path.describe(),
-        "start": scenario.start_note,
-        "settings": settings.to_dict(),
-        "status": result.status,
-        "message": result.message,
-        "samples": len(result.t),
-        "t_end": float(result.t[-1]),
-        "events": [e.to_dict() for e in result.events],
-        "eta": {
-            "initial": float(result.eta_norm[0]),
-            "max": result.max_eta,
-            "max_after_transient": result.max_eta_after_transient,
-            "final": result.final_eta,
-            "transient": result.transient,
-        },
-        "max_joint_speed": result.max_joint_speed,
-        "max_sdot": float(np.abs(result.qdot[:, 0]).max()),
-        "closest_return_to_start": {"t": t_back, "distance": d_back},
-    }
 
 
 def write_track(out: Path, result, summary: dict) -> list[Path]:
@@ -122,23 +91,6 @@ def track_tables(summary: dict):
             f"{e['measure']:.2e}",
         )
     return Group(head, events) if summary["events"] else head
-
-
-def compare_dict(comparison, scenario) -> dict:
-    law, lim = comparison.law, comparison.limits
-    return {
-        "schema": COMPARE_SCHEMA,
-        "scenario": scenario.name,
-        "first_singular_s": comparison.first_s,
-        "time_law": {"speed": law.speed, "ramp": law.ramp, "direction": law.sign},
-        "limits": {
-            "joint_speed": lim.joint_speed,
-            "path_tol": lim.path_tol,
-            "damping": lim.damping,
-            "damping_region": lim.damping_region,
-        },
-        "methods": comparison.rows,
-    }
 
 
 SHORT = {"joint speed limit exceeded": "speed limit", "integration failure": "integration"}
