@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../sccli/spec/scenario.schema.json
 # A path a CI gate should refuse: the five-bar's line passes the point where both chains
 # are fully extended at once, (0, -sqrt(2.12^2 - 1)) = (0, -1.8693) m, an S4 bifurcation
 # (Type B: nu = 0, tracking stalls there).

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../sccli/spec/scenario.schema.json
 # The paper's five-bar with coupled actuator coordinates u = A theta, A = [[2, 1], [1, 1]]
 # (det A = 1), so theta_1 = u1 - u2 and theta_2 = 2 u2 - u1. Each motor now moves both arms:
 # J_theta = D_theta phi A^-1 is full and the cofactor null space (eq. 8) is used. The

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../sccli/spec/scenario.schema.json
 # The paper's five-bar (section 4, 6.1) written as equations instead of the built-in leg
 # model: eta_i = 1/2 (|p - b_i|^2 - m^2) (eq. 11), b_i the elbow of chain i.
 # Same line and start as the built-in scenario five_bar_paper; the explicit start theta is

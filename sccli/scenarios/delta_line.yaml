@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../spec/scenario.schema.json
 # Delta robot (Williams' ABB FlexPicker dimensions, mechanisms.yaml: delta_williams) on a
 # horizontal line through (0, 0, -1.0) m along x; knee-out working modes.
 name: delta_line

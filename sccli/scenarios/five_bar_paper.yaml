@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../spec/scenario.schema.json
 # The paper's five-bar simulation (section 6.1): straight line at 135 deg through
 # (0, -1.5) m, start theta_i = -pi/2 (off the manifold: eta_i = -0.0022), b = 1, 14 s.
 name: five_bar_paper

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../spec/scenario.schema.json
 # The paper's HEXA simulation (section 6.2) on the HEXA-type geometry of DESIGN
 # section 4 (mechanisms.yaml: hexa_paper; not the paper's own dimensions).
 # Start: platform origin at z = -0.704 m on the vertical axis, yaw +0.128 rad (rotation

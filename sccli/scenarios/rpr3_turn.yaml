@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../spec/scenario.schema.json
 # Planar 3-RPR (symmetric example geometry): the platform moves along x while its angle
 # goes linearly from 0 to 30 deg over the first 0.1 m.
 name: rpr3_turn

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../spec/scenario.schema.json
 # Planar 3-RRR (symmetric example geometry) on a spline through four poses (x, y, phi).
 name: rrr3_spline
 description: Planar 3-RRR on a spline through four poses

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../spec/scenario.schema.json
 # Stewart-Gough 6-UPS (symmetric example geometry) moving its platform centre on a
 # horizontal circle of radius 0.1 m at z = 0.6 m while the platform turns about z at
 # 1 rad per metre of arc.

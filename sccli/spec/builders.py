@@ -32,6 +32,7 @@ from sccli.mechanisms import (
     SpatialRotaryRod,
 )
 from sccli.spec.fields import Field
+from sccli.spec.registry import BLOCKS, keys
 
 PLATFORMS = {
     "point2": PointPlatform(2),
@@ -40,7 +41,6 @@ PLATFORMS = {
     "spatial_pose": SpatialPosePlatform(),
 }
 
-_COMMON = ("type", "description", "source", "platform", "legs", "params")
 #: Leg dimension of each platform.
 _DIM = {"point2": 2, "point3": 3, "planar_pose": 2, "spatial_pose": 3}
 
@@ -74,11 +74,12 @@ def _legs(f: Field, platform, fields: tuple[str, ...]) -> list[Field]:
     return legs
 
 
-def _setup(f: Field, name: str, allowed_platforms, leg_fields):
-    """Validated platform name, leg dimension and leg fields."""
-    f.mapping(_COMMON)
-    kind = f["platform"].choice(allowed_platforms)
-    legs = _legs(f, PLATFORMS[kind], leg_fields)
+def _setup(f: Field, model: str):
+    """Validated platform name, leg dimension and leg fields of leg model ``model``."""
+    f.mapping(keys(f"mechanism.{model}"))
+    platform = next(s for s in BLOCKS[f"mechanism.{model}"] if s.name == "platform")
+    kind = f["platform"].choice(platform.values)
+    legs = _legs(f, PLATFORMS[kind], keys(f"leg.{model}"))
     return kind, _DIM[kind], legs
 
 
@@ -102,7 +103,7 @@ def _mechanism(f: Field, name: str, kind: str, model, legs, dim: int) -> Mechani
 
 def build_planar_rotary_rod(f: Field, name: str) -> Mechanism:
     """Planar rotary arm + rod legs: five-bar (``point2``), 3-RRR (``planar_pose``)."""
-    kind, dim, legs = _setup(f, name, ("point2", "planar_pose"), ("base", "arm", "rod", "attach"))
+    kind, dim, legs = _setup(f, "planar_rotary_rod")
     model = PlanarRotaryRod(
         base=np.array([point(leg["base"], 2) for leg in legs]),
         arm=np.array([leg["arm"].positive() for leg in legs]),
@@ -113,8 +114,7 @@ def build_planar_rotary_rod(f: Field, name: str) -> Mechanism:
 
 def build_spatial_rotary_rod(f: Field, name: str) -> Mechanism:
     """Spatial rotary arm + rod legs: Delta (``point3``), HEXA (``spatial_pose``)."""
-    fields = ("base", "axis", "zero", "arm", "rod", "attach")
-    kind, dim, legs = _setup(f, name, ("point3", "spatial_pose"), fields)
+    kind, dim, legs = _setup(f, "spatial_rotary_rod")
     base, axis, zero = [], [], []
     for leg in legs:
         b = point(leg["base"], 3)
@@ -142,7 +142,6 @@ def build_spatial_rotary_rod(f: Field, name: str) -> Mechanism:
 
 def build_prismatic(f: Field, name: str) -> Mechanism:
     """Prismatic legs: 3-RPR (``planar_pose``), Stewart-Gough 6-UPS (``spatial_pose``)."""
-    platforms = ("point2", "point3", "planar_pose", "spatial_pose")
-    kind, dim, legs = _setup(f, name, platforms, ("base", "attach"))
+    kind, dim, legs = _setup(f, "prismatic")
     model = PrismaticLeg(base=np.array([point(leg["base"], dim) for leg in legs]))
     return _mechanism(f, name, kind, model, legs, dim)

@@ -14,8 +14,9 @@ from __future__ import annotations
 
 from sccli.core import sc
 from sccli.spec.fields import Field
+from sccli.spec.registry import keys
 
-FIELDS = ("tol", "near_tol", "direction", "max_arc", "step")
+FIELDS = keys("classify")
 #: Accepted spellings of ``direction`` -> +1, -1 or 0 (both).
 DIRECTION_VALUES = {"+1": 1, "1": 1, "+": 1, "-1": -1, "-": -1, "both": 0}
 

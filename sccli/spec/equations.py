@@ -31,17 +31,9 @@ from sccli.mechanisms.equations import (
 )
 from sccli.spec.expressions import RESERVED, ExpressionError, parse, to_sympy
 from sccli.spec.fields import Field
+from sccli.spec.registry import defaults, keys
 
-_FIELDS = (
-    "type",
-    "description",
-    "source",
-    "outputs",
-    "actuators",
-    "params",
-    "constraints",
-    "scale",
-)
+_FIELDS = keys("mechanism.equations")
 _NAME = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
 #: Largest expression (in nodes) given to ``sympy.simplify``; larger ones are only expanded.
 MAX_SIMPLIFY_NODES = 500
@@ -79,7 +71,7 @@ def build_equations(f: Field, name: str) -> EquationMechanism:
         actuators=tuple(actuators),
         constraints=tuple(item.value for item in items),
         compiled=_compile(trees, outputs, actuators, items),
-        actuator_scale=f.get("scale", 1.0).lengths(n),
+        actuator_scale=f.get("scale", defaults("mechanism.equations")["scale"]).lengths(n),
         source=f.get("source", "").string(),
         params=params,
     )

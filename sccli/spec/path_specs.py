@@ -23,8 +23,9 @@ import numpy as np
 
 from sccli.core import paths, rotations
 from sccli.spec.fields import Field
+from sccli.spec.registry import defaults, keys
 
-_ORIENT = ("to", "at", "interpolate", "axis", "rate")
+_ORIENT = keys("orientation")
 
 
 def build_line(f: Field, mechanism):
@@ -33,7 +34,7 @@ def build_line(f: Field, mechanism):
         from sccli.spec.scenario import build_line as point_line  # the foundation's
 
         return point_line(f, mechanism)
-    f.mapping(("type", "start", "angle", "direction", "orientation", "s_range"))
+    f.mapping(keys("path.line"))
     start = f["start"].vector(platform.pose_size)
     k = platform.position_size
     if f.has("angle") == f.has("direction"):
@@ -52,14 +53,13 @@ def build_line(f: Field, mechanism):
 def build_arc(f: Field, mechanism):
     platform = mechanism.platform
     k = platform.position_size
-    f.mapping(("type", "center", "start", "axis", "orientation", "s_range"))
+    f.mapping(keys("path.arc"))
     center = f["center"].vector(k)
     start = f["start"].vector(platform.pose_size)
     axis = None
     if k == 3:
-        axis = _unit(
-            f.get("axis", [0.0, 0.0, 1.0]), f.get("axis", [0.0, 0.0, 1.0]).vector(3), "axis"
-        )
+        a = f.get("axis", defaults("path.arc")["axis"])
+        axis = _unit(a, a.vector(3), "axis")
     elif f.has("axis"):
         raise f["axis"].error("a planar arc turns about the z axis; omit 'axis'")
     path = paths.arc(center, start[:k], _orientation(f, platform, start[k:]), axis, _s_range(f))
@@ -71,7 +71,7 @@ def build_arc(f: Field, mechanism):
 def build_spline(f: Field, mechanism):
     platform = mechanism.platform
     k, size = platform.position_size, platform.pose_size
-    f.mapping(("type", "waypoints", "s_range"))
+    f.mapping(keys("path.spline"))
     points = f["waypoints"].items()
     if len(points) < 3:
         raise f["waypoints"].error(
@@ -112,13 +112,13 @@ def _orientation(f: Field, platform, start: np.ndarray):
             return paths.AxisTurn(start, np.array([rate]))
         axis = _unit(o["axis"], o["axis"].vector(3), "axis")
         return paths.AxisTurn(start, rate * axis)
-    at = o.get("at", 1.0).positive()
+    at = o.get("at", defaults("orientation")["at"]).positive()
     if planar:
         t = o["to"]
         to = t.vector(1, kind="angle") if isinstance(t.value, list) else np.array([t.angle()])
         return paths.AxisTurn(start, (to - start) / at)
     to = o["to"].vector(3)
-    how = o.get("interpolate", "axis").choice(("axis", "rotvec"))
+    how = o.get("interpolate", defaults("orientation")["interpolate"]).choice(("axis", "rotvec"))
     if how == "rotvec":
         return paths.RotvecLinear(start, (to - start) / at)
     turn = rotations.rotvec(rotations.matrix(to) @ rotations.matrix(start).T)

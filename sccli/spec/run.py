@@ -24,33 +24,16 @@ import numpy as np
 from sccli.motion.integrate import INTEGRATORS
 from sccli.motion.profiles import PROFILES, Constant, Quintic
 from sccli.spec.fields import Field
+from sccli.spec.registry import defaults, keys
 
-_KEYS = (
-    "duration",
-    "b",
-    "gain",
-    "rate",
-    "integrator",
-    "normalize",
-    "transient",
-    "rtol",
-    "atol",
-)
-_B_KEYS = ("profile", "value", "ramp", "sign")
+_KEYS = keys("run")
+_B_KEYS = keys("run.b")
 
 #: Most control steps one run may take (1e7 steps of RK4 is about a minute for a five-bar).
 MAX_STEPS = 10_000_000
 
-DEFAULTS = {
-    "duration": 10.0,
-    "b": 1.0,
-    "gain": 10.0,
-    "rate": 1000.0,
-    "integrator": "rk4",
-    "normalize": False,
-    "rtol": 1e-10,
-    "atol": 1e-12,
-}
+#: Defaults of the ``run`` block (:data:`sccli.spec.registry.BLOCKS`).
+DEFAULTS = defaults("run")
 
 
 @dataclass(frozen=True)
@@ -155,9 +138,9 @@ def b_profile(f: Field, duration: float):
     if not isinstance(f.value, dict):
         return Constant(_nonzero(f))
     f.mapping(_B_KEYS)
-    kind = f.get("profile", "constant").choice(sorted(PROFILES))
+    kind = f.get("profile", defaults("run.b")["profile"]).choice(sorted(PROFILES))
     value = _nonzero(f["value"])
-    sign = f.get("sign", 1).sign()
+    sign = f.get("sign", defaults("run.b")["sign"]).sign()
     if kind == "constant":
         if f.has("ramp"):
             raise f["ramp"].error("a constant profile has no ramps; use profile: quintic")

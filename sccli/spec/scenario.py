@@ -26,11 +26,12 @@ from sccli.spec.classify import classify_settings
 from sccli.spec.fields import Field, SpecError
 from sccli.spec.library import build_mechanism, library_entry
 from sccli.spec.overrides import apply_overrides
+from sccli.spec.registry import defaults, keys
 from sccli.spec.run import RunSettings, run_settings
 from sccli.spec.yamlio import read_yaml
 
 SCENARIO_DIR = Path(__file__).resolve().parent.parent / "scenarios"
-_TOP = ("name", "description", "mechanism", "path", "start", "run", "classify")
+_TOP = keys("scenario")
 
 
 @dataclass(frozen=True)
@@ -137,12 +138,12 @@ def tracking_direction(mechanism: Mechanism, path, q0: np.ndarray, run: RunSetti
 
 def build_path(f: Field, mechanism: Mechanism):
     f.mapping()
-    kind = f.get("type", "line").choice(sorted(PATH_BUILDERS))
+    kind = f.get("type", defaults("path.line")["type"]).choice(sorted(PATH_BUILDERS))
     return PATH_BUILDERS[kind](f, mechanism)
 
 
 def build_line(f: Field, mechanism: Mechanism) -> Line:
-    f.mapping(("type", "start", "angle", "direction", "s_range"))
+    f.mapping(keys("path.line", without=("orientation",)))  # point platforms: no orientation
     dim = mechanism.platform.pose_size
     start = f["start"].vector(dim)
     if f.has("angle") == f.has("direction"):
@@ -178,9 +179,9 @@ def s_range(f: Field) -> tuple[float, float]:
 
 
 def build_start(f: Field, mechanism: Mechanism, path) -> tuple[np.ndarray, str]:
-    f.mapping(("theta", "modes", "s"))
+    f.mapping(keys("start"))
     n = mechanism.n
-    s0 = f.get("s", 0.0).number()
+    s0 = f.get("s", defaults("start")["s"]).number()
     lo, hi = path.s_range
     if not lo <= s0 <= hi:
         raise f["s"].error(f"start s = {s0:g} lies outside path.s_range [{lo:g}, {hi:g}]")
