@@ -8,7 +8,7 @@ from typing import Annotated
 import typer
 
 from sccli import __version__
-from sccli.cli import animate, catalog, classify, schema, show, track
+from sccli.cli import animate, catalog, check, classify, schema, show, track
 from sccli.cli import map as map_cli
 
 app = typer.Typer(
@@ -49,6 +49,7 @@ app.command("map")(map_cli.map_command)
 app.command()(animate.animate)
 app.command()(schema.schema)
 app.command()(schema.validate)
+app.command()(check.check)
 
 
 def main() -> None:

@@ -7,6 +7,7 @@ from typing import Annotated
 
 import typer
 
+from sccli.check.gates import fail_tokens, matches
 from sccli.cli.common import (
     EXIT_CHECK,
     EXIT_COMPUTE,
@@ -25,8 +26,6 @@ from sccli.cli.common import (
 from sccli.spec import SpecError, load_scenario
 
 FORMATS = ("table", "json", "csv")
-#: Tokens accepted by --fail-on: kinds, relations, and their near- variants.
-FAIL_TOKENS = ("S1", "S2", "S3", "S4", "A", "B")
 _CLI = "command line"
 
 
@@ -89,7 +88,7 @@ def classify(
     with user_errors():
         if fmt not in FORMATS:
             raise SpecError(f"--format: expected one of {', '.join(FORMATS)}, got {fmt!r}")
-        wanted = _fail_tokens(fail_on)
+        wanted = fail_tokens(fail_on)
         plot_format = check_plot_format(plot_format, plot)
         sc_ = load_scenario(scenario, sets or [])
         settings = classify_settings(sc_, _CLI, "--", direction=direction, tol=tol,
@@ -122,28 +121,8 @@ def classify(
         out.print(summary, soft_wrap=True)
     if not result.success:
         fail(EXIT_COMPUTE, f"the trace could not be completed: {result.message}")
-    hits = [e for e in result.events if _matches(e, wanted)]
+    hits = [e for e in result.events if matches(e, wanted)]
     if hits:
         labels = ", ".join(sorted({e.label for e in hits}))
         err.print(f"--fail-on {fail_on}: found {len(hits)} event(s): {labels}", soft_wrap=True)
         raise typer.Exit(EXIT_CHECK)
-
-
-def _fail_tokens(text: str) -> set[str]:
-    """``"S3,S4,near-S2"`` -> ``{"S3", "S4", "near-S2"}``; unknown tokens are usage errors."""
-    tokens = set()
-    for raw in filter(None, (t.strip() for t in text.replace(" ", ",").split(","))):
-        near = raw.lower().startswith("near-")
-        base = raw[5:].upper() if near else raw.upper()
-        if base not in FAIL_TOKENS:
-            raise SpecError(
-                f"--fail-on: unknown kind {raw!r}; expected S1, S2, S3, S4, A or B,"
-                " optionally as near-S2 etc."
-            )
-        tokens.add(f"near-{base}" if near else base)
-    return tokens
-
-
-def _matches(event, wanted: set[str]) -> bool:
-    prefix = "near-" if event.near else ""
-    return f"{prefix}{event.kind}" in wanted or f"{prefix}{event.relation}" in wanted

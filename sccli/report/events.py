@@ -37,15 +37,19 @@ def event_meaning(event) -> str:
     return f"{text}; {event.note}" if event.note else text
 
 
-def summary_line(result) -> str:
-    """One line: counts per kind, near-events, relations and how the trace ended."""
+def summary_counts(result) -> str:
+    """``5 events: S1 x4, near-S2 x1; Type B: 0``: counts per kind, near-events, Type B."""
     parts = [f"{k} x{c}" for k, c in result.counts().items() if c]
     parts += [f"near-{k} x{c}" for k, c in result.counts(near=True).items() if c]
     found = ", ".join(parts) if parts else "no singularity"
     n = len(result.events)
     typeb = sum(e.relation == "B" and not e.near for e in result.events)
-    head = f"{n} event{'s' if n != 1 else ''}: {found}; Type B: {typeb}"
-    return f"{head}. Trace {result.status}: {result.message}"
+    return f"{n} event{'s' if n != 1 else ''}: {found}; Type B: {typeb}"
+
+
+def summary_line(result) -> str:
+    """One line: :func:`summary_counts` and how the trace ended."""
+    return f"{summary_counts(result)}. Trace {result.status}: {result.message}"
 
 
 def _theta(x) -> str:
