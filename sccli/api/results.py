@@ -101,32 +101,35 @@ class Tracking(_Wrapped):
     def to_dict(self) -> dict:
         """The ``sccli.track/1`` document (``summary.json`` of ``scp track``)."""
         result, sc_ = self.result, self.scenario
-        t_back, d_back = result.closest_return()
-        return plain(
-            {
-                "schema": TRACK_SCHEMA,
-                "scenario": sc_.name,
-                "mechanism": sc_.mechanism.name,
-                "path": sc_.path.describe(),
-                "start": sc_.start_note,
-                "settings": self.settings.to_dict(),
-                "status": result.status,
-                "message": result.message,
-                "samples": len(result.t),
-                "t_end": float(result.t[-1]),
-                "events": [e.to_dict() for e in result.events],
-                "eta": {
-                    "initial": float(result.eta_norm[0]),
-                    "max": result.max_eta,
-                    "max_after_transient": result.max_eta_after_transient,
-                    "final": result.final_eta,
-                    "transient": result.transient,
-                },
-                "max_joint_speed": result.max_joint_speed,
-                "max_sdot": float(np.abs(result.qdot[:, 0]).max()),
-                "closest_return_to_start": {"t": t_back, "distance": d_back},
-            }
-        )
+        eta = {
+            "initial": float(result.eta_norm[0]),
+            "max": result.max_eta,
+            "max_after_transient": result.max_eta_after_transient,
+            "final": result.final_eta,
+            "transient": result.transient,
+        }
+        if eta["max_after_transient"] is None:  # every null carries its reason
+            eta["max_after_transient_reason"] = result.after_transient_reason
+        summary = {
+            "schema": TRACK_SCHEMA,
+            "scenario": sc_.name,
+            "mechanism": sc_.mechanism.name,
+            "path": sc_.path.describe(),
+            "start": sc_.start_note,
+            "settings": self.settings.to_dict(),
+            "status": result.status,
+            "message": result.message,
+            "samples": len(result.t),
+            "t_end": float(result.t[-1]),
+            "events": [e.to_dict() for e in result.events],
+            "eta": eta,
+            "max_joint_speed": result.max_joint_speed,
+            "max_sdot": float(np.abs(result.qdot[:, 0]).max()),
+            "closest_return_to_start": result.closest_return().to_dict(),
+        }
+        if result.stall is not None:
+            summary["stall"] = result.stall.to_dict()
+        return plain(summary)
 
 
 @dataclass(frozen=True, repr=False)
@@ -150,18 +153,19 @@ class Comparison(_Wrapped):
     def to_dict(self) -> dict:
         """The ``sccli.compare/1`` document, exactly as ``scp compare --format json``."""
         law, lim = self.result.law, self.result.limits
-        return plain(
-            {
-                "schema": COMPARE_SCHEMA,
-                "scenario": self.scenario.name,
-                "first_singular_s": self.result.first_s,
-                "time_law": {"speed": law.speed, "ramp": law.ramp, "direction": law.sign},
-                "limits": {
-                    "joint_speed": lim.joint_speed,
-                    "path_tol": lim.path_tol,
-                    "damping": lim.damping,
-                    "damping_region": lim.damping_region,
-                },
-                "methods": self.result.rows,
-            }
-        )
+        data = {
+            "schema": COMPARE_SCHEMA,
+            "scenario": self.scenario.name,
+            "first_singular_s": self.result.first_s,
+            "time_law": {"speed": law.speed, "ramp": law.ramp, "direction": law.sign},
+            "limits": {
+                "joint_speed": lim.joint_speed,
+                "path_tol": lim.path_tol,
+                "damping": lim.damping,
+                "damping_region": lim.damping_region,
+            },
+            "methods": self.result.rows,
+        }
+        if self.result.first_s is None:
+            data["first_singular_s_reason"] = "the SC run passed no S1 point"
+        return plain(data)

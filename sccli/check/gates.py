@@ -99,6 +99,9 @@ def _positive(option: str):
 def _judge_max_error(limit: float, ev: Evidence) -> Outcome:
     run = ev.tracking.result
     error, after = run.max_eta_after_transient, run.transient
+    if error is None:
+        reason = f"--max-error cannot be checked: {run.after_transient_reason}"
+        return Outcome(f"max-error {limit:g}", ERROR, reason + " (lower run.transient)")
     text = f"max |eta| after {after:g} s = {error:.3g}"
     if error > limit:
         return Outcome(f"max-error {limit:g}", FAIL, f"{text} > --max-error {limit:g}")

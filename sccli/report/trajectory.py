@@ -68,12 +68,18 @@ def track_tables(summary: dict):
     head.add_row("integrator", f"{s['integrator']} at {s['rate']:g} Hz")
     head.add_row("b(t)", escape(s["b"]))
     head.add_row("|eta| initial / max", f"{eta['initial']:.3g} / {eta['max']:.3g}")
-    head.add_row(f"max |eta| after {eta['transient']:g} s", f"{eta['max_after_transient']:.3g}")
+    after = eta["max_after_transient"]
+    head.add_row(
+        f"max |eta| after {eta['transient']:g} s",
+        f"{after:.3g}" if after is not None else f"none: {eta['max_after_transient_reason']}",
+    )
     head.add_row("final |eta|", f"{eta['final']:.3g}")
     head.add_row("max |thetadot|", f"{summary['max_joint_speed']:.4g}")
     head.add_row("max |sdot|", f"{summary['max_sdot']:.4g}")
     back = summary["closest_return_to_start"]
-    if back["t"] is not None and np.isfinite(back["t"]):
+    if back["t"] is None:
+        head.add_row("closest return to start", escape(back["reason"]))
+    else:
         head.add_row(
             "closest return to start", f"t = {back['t']:.4g} s, |dq| = {back['distance']:.3g}"
         )
