@@ -15,17 +15,23 @@ from sccli.cli.common import (
     PlotOption,
     ScenarioArg,
     SetOption,
+    check_format,
     check_plot_format,
+    default_folder,
     echo_raw,
     err,
     fail,
+    format_option,
     out,
     output_dir,
+    quiet_option,
+    titled,
     user_errors,
+    verbose_option,
+    wrote,
 )
-from sccli.spec import SpecError, load_scenario
+from sccli.spec import load_scenario
 
-FORMATS = ("table", "json", "csv")
 _CLI = "command line"
 
 
@@ -55,13 +61,12 @@ def classify(
             "output link's travel along the path and each arm tip's travel on its arc.",
         ),
     ] = None,
-    fmt: Annotated[
-        str, typer.Option("--format", "-f", help="Output format: table, json or csv.")
-    ] = "table",
+    fmt: Annotated[str, format_option()] = "table",
     out_dir: Annotated[
         Path,
         typer.Option(
             "--out",
+            "-o",
             metavar="DIR",
             help="Also write DIR/events.csv and DIR/classify.json (and, with --plot, the figures).",
         ),
@@ -75,7 +80,10 @@ def classify(
             "relations A/B; near-events count only when named, e.g. near-S2.",
         ),
     ] = "",
-    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="Print only the summary.")] = False,
+    quiet: Annotated[bool, quiet_option()] = False,
+    verbose: Annotated[
+        bool, verbose_option("Also print each event's test and its scale-free measures.")
+    ] = False,
     plot: PlotOption = False,
     plot_format: PlotFormatOption = "png",
     sets: SetOption = None,
@@ -86,27 +94,28 @@ def classify(
     from sccli.report.files import to_json, write_set
 
     with user_errors():
-        if fmt not in FORMATS:
-            raise SpecError(f"--format: expected one of {', '.join(FORMATS)}, got {fmt!r}")
+        check_format(fmt)
         wanted = fail_tokens(fail_on)
         plot_format = check_plot_format(plot_format, plot)
         sc_ = load_scenario(scenario, sets or [])
         settings = classify_settings(sc_, _CLI, "--", direction=direction, tol=tol,
                                      near_tol=near_tol, max_arc=max_arc)  # fmt: skip
-        folder = Path(out_dir) if out_dir is not None else Path("scp-out") / sc_.name
+        folder = Path(out_dir) if out_dir is not None else default_folder(sc_.name)
         if out_dir is not None or plot:
             output_dir(folder)
     found = run_classify(sc_, settings)
     result, data = found.result, found.to_dict()
+    written = []
     if out_dir is not None:
-        write_set({folder / "events.csv": report.events_csv(result),
-                   folder / "classify.json": to_json(data)})  # fmt: skip
+        files = {folder / "events.csv": report.events_csv(result),
+                 folder / "classify.json": to_json(data)}  # fmt: skip
+        write_set(files)
+        written += list(files)
     if plot:
         from sccli.report.figures_classify import plot_classify
 
         figures = plot_classify(sc_.mechanism, sc_.path, result, folder, plot_format)
-        if fmt == "table" and not quiet:
-            out.print(f"wrote {', '.join(str(f.path) for f in figures.values())}", soft_wrap=True)
+        written += [f.path for f in figures.values()]
     summary = report.summary_line(result)
     if quiet:
         out.print(summary, soft_wrap=True)
@@ -115,10 +124,16 @@ def classify(
     elif fmt == "csv":
         out.file.write(report.events_csv(result))
     else:
-        title = f"{sc_.name}: singularities along the path ({sc_.mechanism.name})"
-        out.print(f"{sc_.path.describe()}; {result.start_note}", soft_wrap=True)
+        title = f"{titled(sc_)}: singularities along the path"
+        out.print(f"{sc_.path.describe()}; {result.start_note}", markup=False)
         out.print(report.render_table(result, title, out.width))
-        out.print(summary, soft_wrap=True)
+        if verbose:
+            for i, e in enumerate(result.events, start=1):
+                values = ", ".join(f"{k} {v:.3g}" for k, v in e.measures.items())
+                out.print(f"{i:>3}. {e.label} found by {e.test}; measures {values}", markup=False)
+        out.print(summary, markup=False)
+    if written and not quiet:
+        wrote(written)
     if not result.success:
         fail(EXIT_COMPUTE, f"the trace could not be completed: {result.message}")
     hits = [e for e in result.events if matches(e, wanted)]

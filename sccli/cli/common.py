@@ -97,3 +97,46 @@ def echo_raw(text: str) -> None:
     """Write machine-readable text to stdout unchanged (no rich wrapping or markup)."""
     sys.stdout.write(text)
     sys.stdout.flush()
+
+
+#: ``-f/--format`` of every command with a table.
+TABLE_FORMATS = ("table", "json", "csv")
+
+
+def format_option(formats=TABLE_FORMATS):
+    """The ``-f/--format`` option (same flag and wording on every command)."""
+    return typer.Option("--format", "-f", help=f"Output format: {', '.join(formats)}.")
+
+
+def check_format(fmt: str, formats=TABLE_FORMATS) -> str:
+    """A valid ``--format`` value, else a usage error."""
+    if fmt not in formats:
+        raise SpecError(f"--format: expected one of {', '.join(formats)}, got {fmt!r}")
+    return fmt
+
+
+def quiet_option(what: str = "Print only the one-line summary."):
+    return typer.Option("--quiet", "-q", help=what)
+
+
+def verbose_option(what: str):
+    return typer.Option("--verbose", "-v", help=what)
+
+
+def default_folder(name: str):
+    """Where a command writes when not told: ``./scp-out/<scenario>`` (every command)."""
+    from pathlib import Path
+
+    return Path("scp-out") / name
+
+
+def titled(sc_) -> str:
+    """The scenario's name in titles (:func:`sccli.report.tables.display_name`)."""
+    from sccli.report.tables import display_name
+
+    return display_name(sc_.name, sc_.mechanism.name)
+
+
+def wrote(paths) -> None:
+    """The ``wrote ...`` line of every command: on stderr, so stdout holds only results."""
+    err.print(f"wrote {', '.join(map(str, paths))}", soft_wrap=True, markup=False)

@@ -4,28 +4,35 @@ from __future__ import annotations
 
 from typing import Annotated
 
-import typer
-
-from sccli.cli.common import ScenarioArg, SetOption, echo_raw, out, user_errors
+from sccli.cli.common import (
+    ScenarioArg,
+    SetOption,
+    check_format,
+    echo_raw,
+    format_option,
+    out,
+    quiet_option,
+    titled,
+    user_errors,
+    verbose_option,
+)
 from sccli.core.point import describe_point
 from sccli.report.files import to_json
-from sccli.report.show import render_point
 from sccli.spec import load_scenario
 
 
 def show(
     scenario: ScenarioArg,
-    fmt: Annotated[
-        str, typer.Option("--format", "-f", help="Output format: table or json.")
-    ] = "table",
+    fmt: Annotated[str, format_option()] = "table",
+    quiet: Annotated[bool, quiet_option("Print only the point's class.")] = False,
+    verbose: Annotated[bool, verbose_option("Also print every scale-free measure.")] = False,
     sets: SetOption = None,
 ) -> None:
-    """Show eta, the augmented Jacobian J, nu and the point's class at the scenario's start."""
-    with user_errors():
-        if fmt not in ("table", "json"):
-            from sccli.spec import SpecError
+    """Show eta, J = [j_s | J_theta], nu and the class of the scenario's start point."""
+    from sccli.report.show import classification_text, point_sheets, render_point
 
-            raise SpecError(f"--format: expected table or json, got {fmt!r}")
+    with user_errors():
+        check_format(fmt)
         sc_ = load_scenario(scenario, sets or [])
         tol, near = sc_.tolerances
         report = describe_point(sc_.mechanism, sc_.path, sc_.q0, tol, near)
@@ -39,5 +46,15 @@ def show(
         }
         echo_raw(to_json(data))
         return
+    if fmt == "csv":
+        echo_raw(point_sheets(report, "")[0].csv())
+        return
+    line = classification_text(report.point_class)
+    if quiet:
+        out.print(line)
+        return
     caption = f"{sc_.path.describe()}; start: {sc_.start_note}"
-    out.print(render_point(report, f"{sc_.name}: {sc_.mechanism.name} at the start point", caption))
+    out.print(render_point(report, f"{titled(sc_)} at the start point", caption, out.width))
+    if verbose:
+        values = report.point_class.values
+        out.print("measures: " + ", ".join(f"{k} {v:.4g}" for k, v in values.items()))

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import time
 from pathlib import Path
 from typing import Annotated
 
@@ -15,14 +14,20 @@ from sccli.cli.common import (
     PlotOption,
     ScenarioArg,
     SetOption,
+    check_format,
     check_plot_format,
+    default_folder,
     echo_raw,
-    err,
     fail,
+    format_option,
     out,
     output_dir,
+    quiet_option,
     user_errors,
+    verbose_option,
+    wrote,
 )
+from sccli.cli.progress import LazyProgress
 from sccli.motion.integrate import INTEGRATORS
 from sccli.report.files import to_json
 from sccli.spec import SpecError
@@ -35,30 +40,7 @@ Rate = Annotated[float, typer.Option("--rate", help="Control rate in Hz (run.rat
 Integrator = Annotated[
     str, typer.Option("--integrator", help=f"One of: {', '.join(INTEGRATORS)} (run.integrator).")
 ]
-Format = Annotated[str, typer.Option("--format", "-f", help="Output format: table or json.")]
-
-
-class LazyProgress:
-    """A ``progress(fraction)`` callback that shows a bar only once a run takes over 1 s."""
-
-    def __init__(self, label: str, delay: float = 1.0):
-        self.label, self.delay, self.start = label, delay, time.perf_counter()
-        self.bar = self.task = None
-
-    def __call__(self, fraction: float) -> None:
-        if self.bar is None:
-            if time.perf_counter() - self.start < self.delay or not err.is_terminal:
-                return
-            from rich.progress import Progress
-
-            self.bar = Progress(console=err, transient=True)
-            self.bar.start()
-            self.task = self.bar.add_task(self.label, total=1.0)
-        self.bar.update(self.task, completed=fraction)
-
-    def close(self) -> None:
-        if self.bar is not None:
-            self.bar.stop()
+Format = Annotated[str, format_option()]
 
 
 def _load(scenario: str, sets: list[str], **run):
@@ -66,11 +48,6 @@ def _load(scenario: str, sets: list[str], **run):
     from sccli.api import with_run
 
     return with_run(scenario, sets or [], **run)
-
-
-def _check_format(fmt: str) -> None:
-    if fmt not in ("table", "json"):
-        raise SpecError(f"--format: expected table or json, got {fmt!r}")
 
 
 def track(
@@ -83,26 +60,34 @@ def track(
     rate: Rate = None,
     integrator: Integrator = None,
     out_dir: Annotated[
-        Path, typer.Option("--out", help="Output folder [default: ./scp-out/<scenario>].")
+        Path,
+        typer.Option(
+            "--out", "-o", metavar="DIR", help="Output folder [default: ./scp-out/<scenario>]."
+        ),
     ] = None,
     max_error: Annotated[
         float,
         typer.Option("--max-error", help="Exit 1 when max |eta| after the transient exceeds X."),
     ] = None,
     fmt: Format = "table",
+    quiet: Annotated[bool, quiet_option()] = False,
+    verbose: Annotated[
+        bool, verbose_option("Also print the settings and each singular point's note.")
+    ] = False,
     plot: PlotOption = False,
     plot_format: PlotFormatOption = "png",
     sets: SetOption = None,
 ) -> None:
-    """Simulate singularity-consistent tracking (paper eq. 19) and write its trajectory.
+    """Simulate SC tracking (paper eq. 19) through the singularities; write the trajectory.
 
-    Writes trajectory.csv and summary.json under --out (with --plot, also the figures)."""
+    Writes trajectory.csv and summary.json under --out (with --plot, also the figures);
+    prints the run's figures and the singular points passed (-f csv: those as CSV)."""
     from sccli.api import run_track
     from sccli.report.figures_track import plot_track
-    from sccli.report.trajectory import track_tables, write_track
+    from sccli.report.trajectory import passages_sheet, track_line, track_tables, write_track
 
     with user_errors():
-        _check_format(fmt)
+        check_format(fmt)
         plot_format = check_plot_format(plot_format, plot)
         if max_error is not None and not max_error > 0:
             raise SpecError(f"--max-error: expected a positive number, got {max_error:g}")
@@ -110,25 +95,30 @@ def track(
             scenario, sets, duration=duration, b=b, gain=gain, rate=rate, integrator=integrator
         )
         run = sc_.track_settings
-        folder = output_dir(out_dir or Path("scp-out") / sc_.name)
-    progress = LazyProgress(f"tracking {sc_.name}")
-    try:
+        folder = output_dir(out_dir or default_folder(sc_.name))
+    with LazyProgress(f"tracking {sc_.name}", after="finding the singular points") as progress:
         tracking = run_track(sc_, progress)
-    finally:
-        progress.close()
-    result, summary = tracking.result, tracking.to_dict()
-    try:
-        paths = write_track(folder, result, summary)
-        if plot:
-            paths += [f.path for f in plot_track(sc_.mechanism, sc_.path, result, folder,
-                                                 plot_format).values()]  # fmt: skip
-    except OSError as e:
-        fail(EXIT_COMPUTE, f"cannot write to {folder}: {e.strerror or e}")
+        result, summary = tracking.result, tracking.to_dict()
+        try:
+            progress.stage(f"writing {folder / 'trajectory.csv'}")
+            paths = write_track(folder, result, summary)
+            if plot:
+                progress.stage(f"drawing the figures into {folder}")
+                paths += [f.path for f in plot_track(sc_.mechanism, sc_.path, result, folder,
+                                                     plot_format).values()]  # fmt: skip
+        except OSError as e:
+            progress.close()
+            fail(EXIT_COMPUTE, f"cannot write to {folder}: {e.strerror or e}")
     if fmt == "json":
         echo_raw(to_json(summary))
+    elif fmt == "csv":
+        echo_raw(passages_sheet(summary["events"], notes=True).csv())
+    elif quiet:
+        out.print(track_line(summary), markup=False)
     else:
-        out.print(track_tables(summary))
-        out.print(f"wrote {', '.join(map(str, paths))}")
+        out.print(track_tables(summary, out.width, verbose))
+    if not quiet:
+        wrote(paths)
     if not result.success:
         fail(EXIT_COMPUTE, f"tracking {result.status}: {result.message}")
     if max_error is not None:
@@ -166,29 +156,39 @@ def compare(
         float, typer.Option("--ramp", help="Seconds of the baselines' quintic start ramp.")
     ] = 1.0,
     fmt: Format = "table",
+    quiet: Annotated[bool, quiet_option("Print one line per method.")] = False,
+    verbose: Annotated[bool, verbose_option("Also print how each failing method failed.")] = False,
     sets: SetOption = None,
 ) -> None:
     """Compare SC with resolved-rate and damped-least-squares tracking of the same path."""
     from sccli.api import compare_limits, run_compare
-    from sccli.report.trajectory import compare_table
+    from sccli.report.trajectory import compare_sheet
 
     with user_errors():
-        _check_format(fmt)
+        check_format(fmt)
         sc_ = _load(scenario, sets, duration=duration, gain=gain, rate=rate, integrator=integrator)
         limits = compare_limits(
             sc_, "--", joint_speed_limit=joint_speed_limit, path_tol=path_tol, damping=damping,
             damping_region=damping_region, ramp=ramp,
         )  # fmt: skip
-    progress = LazyProgress(f"comparing on {sc_.name}")
-    try:
+    with LazyProgress(f"comparing on {sc_.name}", after="assessing the runs") as progress:
         comparison = run_compare(sc_, limits, progress)
-    finally:
-        progress.close()
     data = comparison.to_dict()
+    sheet = compare_sheet(data)
     if fmt == "json":
         echo_raw(to_json(data))
+    elif fmt == "csv":
+        echo_raw(sheet.csv())
+    elif quiet:
+        for row in sheet.rows:
+            out.print(f"{row[0]}: passed S1 {'yes' if row[4] else 'no'}; failure {row[5]}",
+                      markup=False)  # fmt: skip
     else:
-        out.print(compare_table(data))
+        out.print(sheet.render(out.width))
+    if verbose and fmt == "table":
+        for row in data["methods"]:
+            if row["failure"] is not None:
+                out.print(f"{row['method']}: {row['failure']['detail']}", markup=False)
     sc_run = comparison.runs[0]
     if not sc_run.success:
         fail(EXIT_COMPUTE, f"SC tracking {sc_run.status}: {sc_run.message}")

@@ -65,9 +65,7 @@ class Line:
         return np.broadcast_to(self.direction, np.shape(s) + self.direction.shape)
 
     def describe(self) -> str:
-        d = ", ".join(f"{x:.4g}" for x in self.direction)
-        p = ", ".join(f"{x:.4g}" for x in self.start)
-        return f"line through ({p}) along ({d})"
+        return f"line through {_fmt(self.start)} along {_fmt(self.direction)}"
 
 
 def line_from_angle(start, angle: float, s_range=(-np.inf, np.inf)) -> Line:
@@ -215,9 +213,11 @@ class AxisTurn:
         return np.broadcast_to(self.omega, np.shape(s) + self.omega.shape)
 
     def describe(self) -> str:
-        return (
-            f"turning {_fmt(self.omega)} rad per unit s about a fixed axis from {_fmt(self.start)}"
-        )
+        if self.start.size == 1:  # planar: phi
+            return f"phi turning {self.omega[0]:.4g} rad per unit s from {self.start[0]:.4g} rad"
+        rate = float(np.linalg.norm(self.omega))
+        axis = _fmt(self.omega / rate) if rate else "(none)"
+        return f"turning {rate:.4g} rad per unit s about {axis} from rotation {_fmt(self.start)}"
 
 
 @dataclass(frozen=True)

@@ -9,12 +9,11 @@ import csv
 import io
 
 import numpy as np
-from rich import box
 from rich.console import Group
-from rich.table import Table
 from rich.text import Text
 
 from sccli.report.show import MEANING
+from sccli.report.tables import Column, Sheet, num
 
 #: What each event means for tracking along the path, in plain words (``{chains}``: "chain 2").
 EVENT_MEANING = {
@@ -52,47 +51,42 @@ def summary_line(result) -> str:
     return f"{summary_counts(result)}. Trace {result.status}: {result.message}"
 
 
-def _theta(x) -> str:
-    return " ".join(f"{v:.4f}" for v in x)
+def events_sheet(result, title: str, meanings: bool = True) -> Sheet:
+    """The events as a :class:`~sccli.report.tables.Sheet`: index, label (``S1``,
+    ``near-S2``, ...), relation, s, arc length, theta, chains, measure and, with ``meanings``,
+    what each means."""
+    columns = [
+        Column("#"),
+        Column("kind", justify="left"),
+        Column("rel.", justify="center"),
+        Column("s", lambda x: num(x, 7)),
+        Column("arc"),
+        Column("theta (rad)", lambda x: "\n".join(f"{v:.4f}" for v in x)),
+        Column("chains", justify="left"),
+        Column("measure", lambda x: num(x, 2)),
+    ]
+    if meanings:
+        columns.append(Column("meaning", justify="left", prose=True))
+    sheet = Sheet(title, columns)
+    for i, e in enumerate(result.events, start=1):
+        style = "yellow" if e.near or e.relation == "A" else "bold red"
+        cells = [i, e.label, e.relation, float(e.s), float(e.arc), np.asarray(e.theta),
+                 ", ".join(map(str, e.chains)), float(e.measure)]  # fmt: skip
+        sheet.add(*cells, *([event_meaning(e)] if meanings else []), style=style)
+    return sheet
 
 
 def render_table(result, title: str, width: int = 200):
-    """The events as a rich table (index, kind, relation, near, s, arc length, theta, chains,
-    measure, meaning). Below ``width`` 130 the meanings follow the table as a numbered list."""
-    wide = width >= 130
-    table = Table(title=title, title_justify="left", box=box.SIMPLE_HEAD, pad_edge=False)
-    for col, justify in (
-        ("#", "right"),
-        ("kind", "left"),
-        ("rel.", "center"),
-        ("near", "center"),
-        ("s", "right"),
-        ("arc", "right"),
-        ("theta (rad)", "right"),
-        ("chains", "left"),
-        ("measure", "right"),
-    ):
-        table.add_column(col, justify=justify, no_wrap=col != "theta (rad)")
-    if wide:
-        table.add_column("meaning", ratio=1, min_width=30, overflow="fold")
+    """The events at ``width`` columns: with a meaning column when it fits, else the
+    meanings follow the table as a numbered list (words never broken, numbers never split)."""
+    sheet = events_sheet(result, title)
+    if not result.events or sheet.min_width(sheet.table()) <= width:
+        return sheet.render(width)
     notes = Text()
     for i, e in enumerate(result.events, start=1):
         style = "yellow" if e.near or e.relation == "A" else "bold red"
-        cells = [
-            str(i),
-            e.kind,
-            e.relation,
-            "yes" if e.near else "",
-            f"{e.s:.10g}",
-            f"{e.arc:.4g}",
-            _theta(e.theta),
-            ", ".join(map(str, e.chains)),
-            f"{e.measure:.2g}",
-        ]
-        table.add_row(*cells, *([event_meaning(e)] if wide else []), style=style)
-        if not wide:
-            notes.append(f"{i:>3}. {event_meaning(e)}\n", style=style)
-    return table if wide or not result.events else Group(table, notes)
+        notes.append(f"{i:>3}. {event_meaning(e)}\n", style=style)
+    return Group(events_sheet(result, title, meanings=False).render(width), notes)
 
 
 def events_csv(result) -> str:

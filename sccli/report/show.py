@@ -3,11 +3,11 @@
 from __future__ import annotations
 
 import numpy as np
-from rich import box
 from rich.console import Group
-from rich.markup import escape
-from rich.table import Table
 from rich.text import Text
+
+from sccli.core.text import vector
+from sccli.report.tables import Column, Sheet, num
 
 MEANING = {
     "regular": "regular point: the path can be tracked in both directions",
@@ -39,60 +39,63 @@ def classification_text(pc) -> Text:
     return out
 
 
-def render_point(report, title: str, caption: str = ""):
-    """A rich renderable: per-chain table, the augmented Jacobian and nu, the class."""
+def point_sheets(report, title: str, caption: str = ""):
+    """The per-chain sheet and the ``[j_s | J_theta]`` / ``nu`` sheet of ``scp show``."""
     n = len(report.eta)
+    chains = Sheet(title, [
+        Column("chain"),
+        Column("theta (rad)", lambda x: num(x, 6)),
+        Column("theta (deg)"),
+        Column("mode", lambda m: f"{m:+d}"),
+        Column("passive (deg)"),
+        Column("eta_i", lambda x: num(x, 3)),
+        Column("j_s,i"),
+        Column("J_theta row" if _coupled(report.jacobian[:, 1:]) else "d_ii", _diag_or_row,
+               csv="J_theta"),
+    ], caption=caption)  # fmt: skip
+    for i in range(n):
+        chains.add(i + 1, report.q[i + 1], float(np.degrees(report.q[i + 1])),
+                   int(report.modes[i]), float(np.degrees(report.passive[i])),
+                   float(report.eta[i]), float(report.jacobian[i, 0]),
+                   report.jacobian[i, 1:])  # fmt: skip
+    scale = float(np.max(np.abs(report.jacobian))) or 1.0
+    jac = Sheet("augmented Jacobian J = [j_s | J_theta] and null space function nu",
+                [Column("row", justify="left")]
+                + [Column("s" if k == 0 else f"theta_{k}", lambda x: _num(x, scale))
+                   for k in range(n + 1)], compact=True)  # fmt: skip
+    for i in range(n):
+        jac.add(str(i + 1), *map(float, report.jacobian[i]))
+    jac.add("nu", *map(float, report.nu), style="bold")
+    return chains, jac
+
+
+def render_point(report, title: str, caption: str = "", width: int = 80):
+    """A rich renderable at ``width`` columns: per-chain table, the augmented Jacobian and
+    nu, the class."""
     d = report.to_dict()
-    chains = Table(title=title, caption=caption or None, title_justify="left")
-    for col in (
-        "chain",
-        "theta (rad)",
-        "theta (deg)",
-        "mode",
-        "passive (deg)",
-        "eta_i",
-        "j_s,i",
-        "d_ii",
-    ):
-        chains.add_column(col, justify="right", overflow="fold")
-    for i in range(n):
-        chains.add_row(
-            str(i + 1),
-            f"{report.q[i + 1]:.6f}",
-            f"{np.degrees(report.q[i + 1]):.3f}",
-            f"{report.modes[i]:+d}",
-            f"{np.degrees(report.passive[i]):.3f}",
-            f"{report.eta[i]:.6g}",
-            f"{report.jacobian[i, 0]:.6g}",
-            _diag_or_row(report.jacobian[i, 1:], i),
-        )
-    jac = Table(
-        title=escape("augmented Jacobian J = [j_s | J_theta] and null space function nu"),
-        title_justify="left",
-        box=box.SIMPLE_HEAD if n > 3 else box.HEAVY_HEAD,  # narrower for many chains
-        collapse_padding=n > 3,
-    )
-    jac.add_column("row", no_wrap=True)
-    for k in range(n + 1):
-        jac.add_column("s" if k == 0 else f"theta_{k}", justify="right", no_wrap=True)
-    for i in range(n):
-        jac.add_row(f"{i + 1}", *(_num(x) for x in report.jacobian[i]))
-    jac.add_row("nu", *(_num(x) for x in report.nu), style="bold")
+    chains, jac = point_sheets(report, title, caption)
     summary = Text(
-        f"s = {report.q[0]:.6g}   pose = {np.round(report.pose, 6).tolist()}   "
-        f"|eta| = {d['eta_norm']:.3g}\n"
+        f"s = {num(report.q[0], 6)}   pose = {vector(report.pose)}   |eta| = {d['eta_norm']:.3g}\n"
     )
     summary.append("classification: ")
     summary.append_text(classification_text(report.point_class))
-    return Group(chains, jac, summary)
+    return Group(chains.render(width), jac.render(width), summary)
 
 
-def _num(x: float) -> str:
-    return "0" if x == 0 else f"{x:.3g}"
+def _num(x: float, scale: float = 1.0) -> str:
+    """Compact; a value below 1e-12 of the matrix's largest entry shows as 0 (round-off)."""
+    return "0" if abs(x) <= 1e-12 * scale else num(x, 3)
 
 
-def _diag_or_row(row: np.ndarray, i: int) -> str:
-    off = np.delete(row, i)
-    if np.all(off == 0):
-        return f"{row[i]:.6g}"
-    return "[" + ", ".join(f"{x:.3g}" for x in row) + "]"
+def _coupled(j_theta: np.ndarray) -> bool:
+    """Whether a row of ``J_theta`` has more than its diagonal entry (coupled actuators)."""
+    return bool(np.any(np.count_nonzero(j_theta, axis=1) > 1))
+
+
+def _diag_or_row(row: np.ndarray) -> str:
+    """``d_ii`` when row ``i`` of ``J_theta`` has no other entry (rod-type chains), else the
+    row (coupled actuators)."""
+    nonzero = row[row != 0]
+    if len(nonzero) <= 1:
+        return num(nonzero[0] if len(nonzero) else 0.0)
+    return "[" + ", ".join(num(x, 3) for x in row) + "]"

@@ -13,10 +13,11 @@ from pathlib import Path
 
 import numpy as np
 from rich.console import Group
-from rich.markup import escape
-from rich.table import Table
+from rich.text import Text
 
+from sccli.core.text import vector
 from sccli.report.files import to_json, write_set
+from sccli.report.tables import Column, Sheet, display_name, num
 
 
 def csv_columns(n: int) -> list[str]:
@@ -51,58 +52,89 @@ def write_track(out: Path, result, summary: dict) -> list[Path]:
     return paths
 
 
-def track_tables(summary: dict):
-    """Rich renderable: the run's figures and the singular points passed."""
-    eta = summary["eta"]
-    head = Table(title=f"{summary['scenario']}: SC tracking", title_justify="left",
-                 caption=escape(summary["path"]))  # fmt: skip
-    head.add_column("quantity")
-    head.add_column("value", justify="right", overflow="fold")
+def track_sheets(summary: dict, verbose: bool = False) -> tuple[Sheet, Sheet]:
+    """The run's figures (``quantity``, ``value``) and the singular points passed."""
+    eta, st = summary["eta"], summary["settings"]
+    head = Sheet(f"{display_name(summary['scenario'], summary['mechanism'])}: SC tracking",
+                 [Column("quantity", justify="left"), Column("value", justify="left", prose=True)],
+                 caption=summary["path"])  # fmt: skip
     status = summary["status"]
     style = {"completed": "green", "path_end": "green", "stalled": "yellow"}.get(status, "red")
-    head.add_row("status", f"[{style}]{status}[/]")
+    head.add("status", status, style=style)
     if status != "completed":
-        head.add_row("message", escape(summary["message"]))
-    s = summary["settings"]
-    head.add_row("simulated", f"{summary['t_end']:g} s, {summary['samples']} samples")
-    head.add_row("integrator", f"{s['integrator']} at {s['rate']:g} Hz")
-    head.add_row("b(t)", escape(s["b"]))
-    head.add_row("|eta| initial / max", f"{eta['initial']:.3g} / {eta['max']:.3g}")
+        head.add("message", summary["message"])
+    head.add("simulated", f"{summary['t_end']:g} s, {summary['samples']} samples")
+    head.add("integrator", f"{st['integrator']} at {st['rate']:g} Hz")
+    head.add("b(t)", st["b"])
+    if verbose:
+        head.add("gain", vector(st["gain"]))
+        head.add("normalize", str(st["normalize"]).lower())
+        head.add("start", summary["start"])
+    head.add("|eta| initial / max", f"{eta['initial']:.3g} / {eta['max']:.3g}")
     after = eta["max_after_transient"]
-    head.add_row(
+    head.add(
         f"max |eta| after {eta['transient']:g} s",
         f"{after:.3g}" if after is not None else f"none: {eta['max_after_transient_reason']}",
     )
-    head.add_row("final |eta|", f"{eta['final']:.3g}")
-    head.add_row("max |thetadot|", f"{summary['max_joint_speed']:.4g}")
-    head.add_row("max |sdot|", f"{summary['max_sdot']:.4g}")
+    head.add("final |eta|", f"{eta['final']:.3g}")
+    head.add("max |thetadot|", f"{summary['max_joint_speed']:.4g}")
+    head.add("max |sdot|", f"{summary['max_sdot']:.4g}")
     back = summary["closest_return_to_start"]
     if back["t"] is None:
-        head.add_row("closest return to start", escape(back["reason"]))
+        head.add("closest return to start", back["reason"])
     else:
-        head.add_row(
-            "closest return to start", f"t = {back['t']:.4g} s, |dq| = {back['distance']:.3g}"
-        )
-    events = Table(title="singular points passed", title_justify="left")
-    for col in ("t (s)", "kind", "s", "chains", "sdot", "max |thetadot|", "measure"):
-        events.add_column(col, justify="right", overflow="fold")
+        head.add("closest return to start", f"t = {back['t']:.4g} s, |dq| = {back['distance']:.3g}")
+    return head, passages_sheet(summary["events"], verbose)  # fmt: skip
+
+
+def passages_sheet(events: list, notes: bool = False) -> Sheet:
+    """The singular points passed (``summary.json`` events): one row each."""
+    columns = [
+        Column("t (s)", lambda x: f"{x:.6f}"),
+        Column("kind", justify="left"),
+        Column("s", lambda x: num(x, 7)),
+        Column("chains", justify="left"),
+        Column("sdot", lambda x: num(x, 3)),
+        Column("max |thetadot|"),
+        Column("measure", lambda x: num(x, 3)),
+    ]
+    if notes:
+        columns.append(Column("note", justify="left", prose=True))
+    sheet = Sheet("singular points passed", columns)
+    for e in events:
+        cells = [e["t"], e["label"], e["s"], ", ".join(map(str, e["chains"])), e["sdot"],
+                 max(abs(x) for x in e["thetadot"]), e["measure"]]  # fmt: skip
+        sheet.add(*cells, *([e["note"]] if notes else []))
+    return sheet
+
+
+def track_tables(summary: dict, width: int = 200, verbose: bool = False):
+    """Rich renderable at ``width`` columns: the run's figures and the singular points."""
+    head, events = track_sheets(summary, verbose)
+    if not summary["events"]:
+        return head.render(width)
+    return Group(head.render(width), Text(""), events.render(width))
+
+
+def track_line(summary: dict) -> str:
+    """One line for ``scp track -q``: status, time, singular points passed, error."""
+    counts: dict = {}
     for e in summary["events"]:
-        events.add_row(
-            f"{e['t']:.6f}",
-            e["label"],
-            f"{e['s']:.6f}",
-            ", ".join(map(str, e["chains"])),
-            f"{e['sdot']:.2e}",
-            f"{max(abs(x) for x in e['thetadot']):.4g}",
-            f"{e['measure']:.2e}",
-        )
-    return Group(head, events) if summary["events"] else head
+        counts[e["label"]] = counts.get(e["label"], 0) + 1
+    passed = ", ".join(f"{k} x{v}" for k, v in counts.items()) or "none"
+    after = summary["eta"]["max_after_transient"]
+    error = "n/a" if after is None else f"{after:.3g}"
+    return (
+        f"{summary['status']}: {summary['t_end']:g} s, singular points passed: {passed};"
+        f" max |eta| after {summary['eta']['transient']:g} s: {error}"
+    )
 
 
 SHORT = {"joint speed limit exceeded": "speed limit", "integration failure": "integration"}
 
 
-def compare_table(data: dict) -> Table:
+def compare_sheet(data: dict) -> Sheet:
+    """One row per method: speeds, errors, whether it passed the first S1, how it failed."""
     law, lim = data["time_law"], data["limits"]
     caption = (
         f"baselines: constant path speed {law['speed']:.4g} (SC mean |sdot|), quintic ramp"
@@ -111,23 +143,20 @@ def compare_table(data: dict) -> Table:
         f" below {lim['damping_region']:g}"
     )
     first = data["first_singular_s"]
-    table = Table(title=f"{data['scenario']}: SC against resolved rate and DLS",
-                  title_justify="left", caption=escape(caption))  # fmt: skip
-    table.add_column("method", no_wrap=True)
-    for col in ("max |thetadot|", "max |eta|", "after transient"):
-        table.add_column(col, justify="right", overflow="fold")
-    table.add_column("passed S1" if first is None else f"passed S1 (s={first:.4g})")
-    table.add_column("failure")
+    passed = "passed S1" if first is None else f"passed S1 (s = {first:.4g})"
+    sheet = Sheet(f"{data['scenario']}: SC against resolved rate and DLS", [
+        Column("method", justify="left"),
+        Column("max |thetadot|"),
+        Column("max |eta|", lambda x: num(x, 3)),
+        Column("after transient", lambda x: "-" if x is None else num(x, 3)),
+        Column(passed, lambda x: "yes" if x else "no", justify="center"),
+        Column("failure", justify="left", prose=True, min_width=12),
+    ], caption=caption)  # fmt: skip
     for row in data["methods"]:
         f = row["failure"]
         how = "-" if f is None else f"{SHORT.get(f['kind'], f['kind'])} at {f['t']:.4g} s"
-        after = row["max_eta_after_transient"]
-        table.add_row(
-            row["method"],
-            f"{row['max_joint_speed']:.4g}",
-            f"{row['max_eta']:.3g}",
-            "-" if after is None else f"{after:.3g}",
-            "[green]yes[/]" if row["passed_first_singular_point"] else "[red]no[/]",
-            escape(how),
-        )
-    return table
+        style = None if row["passed_first_singular_point"] else "red"
+        sheet.add(row["method"], row["max_joint_speed"], row["max_eta"],
+                  row["max_eta_after_transient"], row["passed_first_singular_point"], how,
+                  style=style)  # fmt: skip
+    return sheet
