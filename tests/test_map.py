@@ -171,7 +171,7 @@ def test_cli_map_writes_the_image(tmp_path):
         (["five_bar_paper", "-o", "x.gif"], "unknown image format 'gif'"),
         (["five_bar_paper", "--path", "angle=abc", "--path", "start=[0,0]"], "path.angle"),
         (["five_bar_paper", "--path", "angle=1"], "path.start: missing required field"),
-        (["five_bar_paper", "--set", "path.angle=1"], "give --scenario too"),
+        (["rrr3_symmetric", "--set", "path.angle=1"], "rrr3_symmetric is a mechanism: give a"),
     ],
 )
 def test_cli_map_bad_input_exits_2_without_a_file(tmp_path, monkeypatch, args, text):

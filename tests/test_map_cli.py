@@ -95,20 +95,24 @@ def test_path_field_error_inside_a_scenario_path_names_the_path_option(tmp_path,
 
 def test_format_and_out_suffix_must_agree(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
-    r = run("five_bar_paper", "--out", "m.svg", "--format", "pdf")
+    r = run("five_bar_paper", "--out", "m.svg", "--plot-format", "pdf")
     assert r.exit_code == 2, r.output
-    assert "--format pdf" in r.output and ".svg" in r.output
+    assert "--plot-format pdf: --out m.svg has suffix .svg" in r.output
     assert not list(tmp_path.iterdir())
-    # agreeing (any case), unknown suffix, or no --out: --format decides
-    assert run("five_bar_paper", "--out", "a.SVG", "--format", "svg").exit_code == 0
+    # agreeing (any case), unknown suffix, or no --out: --plot-format decides (--format, its
+    # old name, still works)
+    assert run("five_bar_paper", "--out", "a.SVG", "--plot-format", "svg").exit_code == 0
     assert run("five_bar_paper", "--out", "b.img", "--format", "pdf").exit_code == 0
-    assert run("five_bar_paper", "--format", "pdf").exit_code == 0
+    assert run("five_bar_paper", "--plot-format", "pdf").exit_code == 0
     assert (tmp_path / "a.SVG").read_text().lstrip().startswith("<?xml")
     assert (tmp_path / "b.img").read_bytes().startswith(b"%PDF")
-    assert (tmp_path / "map.pdf").read_bytes().startswith(b"%PDF")
-    # no --format: the suffix decides, and the default is map.png
-    assert run("five_bar_paper").exit_code == 0
-    assert (tmp_path / "map.png").read_bytes().startswith(b"\x89PNG")
+    folder = tmp_path / "scp-out" / "five_bar_paper"
+    assert (folder / "map.pdf").read_bytes().startswith(b"%PDF")
+    # no --plot-format: the suffix decides; the default is where every command writes
+    r = run("five_bar_paper")
+    assert (r.exit_code, r.stdout) == (0, "")
+    assert r.stderr.startswith(f"wrote {Path('scp-out/five_bar_paper/map.png')} (4 working-mode")
+    assert (folder / "map.png").read_bytes().startswith(b"\x89PNG")
 
 
 def test_out_creates_missing_folders_and_says_so(tmp_path, monkeypatch):
@@ -119,3 +123,15 @@ def test_out_creates_missing_folders_and_says_so(tmp_path, monkeypatch):
     help_text = runner.invoke(app, ["map", "--help"]).output.replace("│", " ")
     help_text = " ".join(help_text.split())  # rich wraps help inside a box
     assert "missing folders are created" in help_text
+
+
+def test_map_scenario_takes_the_mechanism_from_the_scenario(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    new = run("five_bar_paper", "-o", "new.png")
+    old = run("five_bar_paper", "--scenario", "five_bar_paper", "-o", "old.png")
+    assert new.exit_code == old.exit_code == 0
+    assert new.stderr.replace("new.png", "x") == old.stderr.replace("old.png", "x")
+    assert (tmp_path / "new.png").read_bytes() == (tmp_path / "old.png").read_bytes()
+    # a mechanism alone (no scenario of that name) still maps without a path
+    r = run("rrr3_symmetric", "-o", "m.png", "-q")
+    assert (r.exit_code, r.stdout, r.stderr) == (0, "", "")

@@ -2,13 +2,23 @@
 
 from __future__ import annotations
 
+import time
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Annotated
 
 import typer
 
-from sccli.cli.common import SetOption, out, output_file, user_errors
+from sccli.cli.common import (
+    SetOption,
+    default_folder,
+    err,
+    output_file,
+    quiet_option,
+    user_errors,
+    verbose_option,
+)
+from sccli.cli.progress import LazyProgress
 from sccli.spec import SpecError, build_mechanism, load_scenario
 from sccli.spec.fields import Field
 from sccli.spec.scenario import build_path, scenario_file
@@ -19,8 +29,10 @@ def map_command(
     mechanism: Annotated[
         str,
         typer.Argument(
-            metavar="MECHANISM",
-            help="A library mechanism name (see `scp mechanisms`) or a YAML file defining one.",
+            metavar="SCENARIO_OR_MECHANISM",
+            help="A scenario (file or built-in name: its mechanism, path, start and events are"
+            " mapped), or, with --path or --scenario, a mechanism: a library name (see `scp"
+            " mechanisms`) or a YAML file defining one.",
             show_default=False,
         ),
     ],
@@ -29,7 +41,8 @@ def map_command(
         typer.Option(
             "--scenario",
             "-s",
-            help="Overlay this scenario's path, its start configuration and its events.",
+            help="Overlay this scenario's path, start and events on MECHANISM (which must be the"
+            " scenario's own).",
         ),
     ] = "",
     path_fields: Annotated[
@@ -55,18 +68,20 @@ def map_command(
         typer.Option(
             "--out",
             "-o",
-            help="Output image file (default map.png, or map.FORMAT with --format);"
-            " missing folders are created.",
+            metavar="FILE",
+            help="Output image file [default: ./scp-out/<name>/map.png, or map.FORMAT with"
+            " --plot-format]; missing folders are created.",
             show_default=False,
         ),
     ] = None,
     fmt: Annotated[
         str,
         typer.Option(
-            "--format",
+            "--plot-format",
             help="png, svg or pdf (default: from the --out suffix); must agree with that suffix.",
         ),
     ] = "",
+    old_fmt: Annotated[str, typer.Option("--format", hidden=True)] = "",
     events: Annotated[
         bool,
         typer.Option("--events/--no-events", help="With --scenario, classify it and mark events."),
@@ -74,6 +89,10 @@ def map_command(
     resolution: Annotated[
         int, typer.Option("--resolution", "-r", min=20, max=2000, help="Grid nodes along x.")
     ] = 300,
+    quiet: Annotated[bool, quiet_option("Print nothing but errors.")] = False,
+    verbose: Annotated[
+        bool, verbose_option("Also say how long the grid and the drawing took.")
+    ] = False,
 ) -> None:
     """Map where a planar mechanism can reach and where it is singular.
 
@@ -85,9 +104,11 @@ def map_command(
     from sccli.report.map_plot import plot_map
 
     with user_errors():
-        out_file = _out_file(out_file, fmt)
-        output_file(out_file)
-        mech, label, source = _mechanism(mechanism)
+        fmt = fmt or old_fmt
+        named = scenario or path_fields or not _is_scenario(mechanism)
+        if not named:  # scp map SCENARIO: the mechanism is the scenario's
+            scenario = mechanism
+        mech, label, source = _mechanism(mechanism) if named else (None, mechanism, None)
         path, start, marks = None, None, []
         for a in path_fields or []:
             key, sep, _ = a.partition("=")
@@ -97,16 +118,20 @@ def map_command(
             extra = [f"path.{a}" for a in path_fields or []]
             with _path_option(path_fields, "path."):
                 sc_ = load_scenario(scenario, list(sets or []) + extra)
-            _same_mechanism(scenario, label, source)
+            if named:
+                _same_mechanism(scenario, label, source)
+            elif sc_.mechanism.name != "inline":
+                label = sc_.mechanism.name
             mech, path = sc_.mechanism, sc_.path
             start = (path.gamma(sc_.q0[0]), sc_.q0[1:])
-            if events:
-                marks = _events(sc_)
         elif path_fields:
             with _path_option(path_fields, ""):
                 path = build_path(_path_doc(path_fields), mech)
         elif sets:
-            raise SpecError("--set changes a scenario; give --scenario too")
+            raise SpecError(
+                f"--set changes a scenario; {mechanism} is a mechanism: give a scenario"
+                f" (scp map SCENARIO --set ...) or --scenario"
+            )
         if not workspace.supports(mech):
             raise SpecError(
                 f"MECHANISM: scp map supports {workspace.SUPPORTED}; {label!r} has "
@@ -115,22 +140,34 @@ def map_command(
                 )
             )
         fixed = _fixed(mech, orientation, start)
-        wmap = workspace.workspace_map(mech, resolution=resolution, fixed=fixed)
-        fig = plot_map(wmap, mech, out_file, path=path, events=marks, start=start, fmt=fmt or None)
-    out.print(
-        f"wrote {fig.path} ({len(wmap.modes)} working-mode panels, grid {len(wmap.x)} x "
-        f"{len(wmap.y)}, cell {wmap.cell:.3g} m, {len(marks)} events marked)"
-    )
+        out_file = _out_file(out_file, fmt, sc_.name if scenario else Path(label).stem)
+        output_file(out_file)
+        if scenario and events:
+            marks = _events(sc_)
+        with LazyProgress(f"mapping {label} on a {resolution}-node grid") as progress:
+            began = time.perf_counter()
+            wmap = workspace.workspace_map(mech, resolution=resolution, fixed=fixed)
+            gridded = time.perf_counter()
+            progress.stage(f"drawing {out_file}")
+            fig = plot_map(wmap, mech, out_file, path=path, events=marks, start=start,
+                           fmt=fmt or None)  # fmt: skip
+            drawn = time.perf_counter()
+    if not quiet:
+        err.print(
+            f"wrote {fig.path} ({len(wmap.modes)} working-mode panels, grid {len(wmap.x)} x "
+            f"{len(wmap.y)}, cell {wmap.cell:.3g} m, {len(marks)} events marked)",
+            soft_wrap=True, markup=False,
+        )  # fmt: skip
+    if verbose:
+        err.print(f"grid {gridded - began:.2f} s, drawing {drawn - gridded:.2f} s")
 
 
 def _events(sc_) -> list[dict]:
     """The scenario's events (as `scp classify` finds them) as map markers."""
-    from sccli.curve.classify import Settings, classify
+    from sccli.api import classify
     from sccli.report.figures_classify import events_for_map
 
-    settings = Settings(**sc_.classify_options)
-    result = classify(sc_.mechanism, sc_.path, sc_.q0, settings)
-    return events_for_map(sc_.mechanism, sc_.path, result)
+    return events_for_map(sc_.mechanism, sc_.path, classify(sc_).result)
 
 
 def _fixed(mech, orientation: str, start) -> list[float]:
@@ -153,23 +190,42 @@ _LEG_WORDS = {
 }
 
 
-def _out_file(out_file: Path | None, fmt: str) -> Path:
-    """The output file; --format and a known --out suffix must agree."""
+def _out_file(out_file: Path | None, fmt: str, name: str) -> Path:
+    """The output file (default ``scp-out/<name>/map.<format>``); --plot-format and a known
+    --out suffix must agree."""
     from sccli.report.style import FORMATS, plot_format
 
     if out_file is None:
-        out_file = Path(f"map.{fmt.lower() if fmt.lower() in FORMATS else 'png'}")
+        suffix = fmt.lower() if fmt.lower() in FORMATS else "png"
+        out_file = default_folder(name) / f"map.{suffix}"
     try:
         chosen = plot_format(out_file, fmt or None)
     except ValueError as e:
-        raise SpecError(f"{'--format' if fmt else '--out'}: {e}") from None
+        raise SpecError(f"{'--plot-format' if fmt else '--out'}: {e}") from None
     suffix = out_file.suffix.lower().lstrip(".")
     if fmt and suffix in FORMATS and suffix != chosen:
         raise SpecError(
-            f"--format {fmt}: --out {out_file} has suffix .{suffix}; make them agree"
+            f"--plot-format {fmt}: --out {out_file} has suffix .{suffix}; make them agree"
             f" (e.g. --out {out_file.with_suffix('.' + chosen)})"
         )
     return out_file
+
+
+def _is_scenario(text: str) -> bool:
+    """Whether SCENARIO_OR_MECHANISM names a scenario: a YAML file with a ``path``, or a
+    built-in scenario (which wins over a library mechanism of the same name)."""
+    from sccli.spec import known_scenarios
+
+    path = Path(text)
+    if path.suffix in (".yaml", ".yml") or path.is_file():
+        if not path.is_file():
+            return False
+        try:
+            doc = read_yaml(path)
+        except SpecError:
+            return False
+        return isinstance(doc, dict) and "path" in doc
+    return text in known_scenarios()
 
 
 def _mechanism(text: str):
