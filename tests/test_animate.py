@@ -55,14 +55,58 @@ def test_spatial_animation_renders_in_3d(tmp_path):
         assert im.n_frames == 3 and im.size == anim.size
 
 
-def test_cli_animate(tmp_path):
+def gif_seconds(path) -> float:
+    with Image.open(path) as im:
+        total = 0
+        for k in range(im.n_frames):
+            im.seek(k)
+            total += im.info["duration"]
+    return total / 1000
+
+
+def test_cli_animate_says_its_speed_up(tmp_path):
     out = tmp_path / "run.gif"
     r = runner.invoke(app, ["animate", "five_bar_paper", "--out", str(out), "--frames", "4",
                             "--set", "run.rate=200"])  # fmt: skip
     assert r.exit_code == 0, r.output
-    assert "4 frames" in r.output
+    assert r.stdout == ""
+    assert r.stderr.startswith(
+        f"wrote {out} (4 frames, 0.27 s: plays 14 s of motion in 0.27 s, 51.9x; 560 x 460 px;"
+    )
     with Image.open(out) as im:
         assert im.n_frames == 4
+    assert gif_seconds(out) == 0.27  # 4 frames at 15 fps, in whole centiseconds
+
+
+def test_cli_animate_plays_in_simulated_time_by_default(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    r = runner.invoke(app, ["animate", "five_bar_paper", "--fps", "2", "--set", "run.duration=3.5",
+                            "--set", "run.rate=200", "-q"])  # fmt: skip
+    assert (r.exit_code, r.stdout, r.stderr) == (0, "", "")
+    out = tmp_path / "scp-out" / "five_bar_paper" / "animation.gif"
+    assert gif_seconds(out) == 3.5  # 7 frames at 2 fps: exactly the simulated time
+
+
+def test_gif_stream_writes_each_frame_as_it_is_drawn(tmp_path):
+    from sccli.report.gif import GifStream
+
+    path = tmp_path / "s.gif"
+    with path.open("wb") as handle:
+        gif = GifStream(handle, [0.0, 0.333, 0.667, 1.0])
+        sizes = []
+        for k in range(3):
+            gif.add(np.full((20, 30, 3), 40 * k, dtype=np.uint8))
+            sizes.append(path.stat().st_size)  # on disk before the next frame is drawn
+        gif.close()
+    assert sizes[0] > 0 and sizes[0] < sizes[1] < sizes[2] < path.stat().st_size
+    with Image.open(path) as im:
+        assert (im.n_frames, im.size) == (3, (30, 20))
+        durations = []
+        for k in range(3):
+            im.seek(k)
+            durations.append(im.info["duration"])
+            assert im.convert("RGB").getpixel((0, 0)) == (40 * k,) * 3
+    assert durations == [330, 340, 330]  # centiseconds that add up to the 1 s asked for
 
 
 @pytest.mark.parametrize(

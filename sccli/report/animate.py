@@ -3,8 +3,9 @@
 Frames are equally spaced in time. While the run passes an event, the event's chains
 are highlighted and its kind is written on the frame; a passage lasts as long as the
 chain's theta-measure (:func:`sccli.core.sc.measures`) stays below the near tolerance.
-GIFs are written by matplotlib's ``PillowWriter`` to a temporary file and renamed, so a
-failed run leaves no file.
+The GIF plays in simulated time unless a length is asked for (then it says its speed-up);
+frames go to the file as they are drawn (:class:`sccli.report.gif.GifStream`: one frame in
+memory, not all), into a temporary file renamed at the end, so a failed run leaves no file.
 """
 
 from __future__ import annotations
@@ -36,6 +37,10 @@ class Animation:
         The event text written on each frame ("" when none).
     highlighted : list of tuple of int
         1-based chains highlighted on each frame.
+    seconds : float
+        How long the GIF plays.
+    speed : float
+        Simulated seconds per second of playing (1: real time).
     """
 
     path: Path
@@ -44,6 +49,8 @@ class Animation:
     times: np.ndarray
     labels: list = field(default_factory=list)
     highlighted: list = field(default_factory=list)
+    seconds: float = 0.0
+    speed: float = 1.0
 
 
 def frame_times(t, fps: float, frames: int | None = None, duration: float | None = None):
@@ -53,6 +60,15 @@ def frame_times(t, fps: float, frames: int | None = None, duration: float | None
     if frames is None:
         frames = int(round((duration if duration else t1 - t0) * fps))
     return np.linspace(t0, t1, max(int(frames), 2))
+
+
+def playing_time(t, fps: float, frames: int | None = None, duration: float | None = None):
+    """How long the GIF plays (s): ``duration``, else ``frames / fps``, else the run's time."""
+    if duration:
+        return float(duration)
+    if frames is not None:
+        return frames / fps
+    return float(t[-1] - t[0])
 
 
 def sample(t, q, times) -> np.ndarray:
@@ -139,42 +155,47 @@ def animate(
     -------
     Animation
     """
-    plt = style.pyplot()
-    from matplotlib.animation import PillowWriter
+    from sccli.report.gif import GifStream
 
+    plt = style.pyplot()
     t, q = np.asarray(t, float), np.asarray(q, float)
     times = frame_times(t, fps, frames, duration)
+    seconds = playing_time(t, fps, frames, duration)
     qs = sample(t, q, times)
     poses = path.gamma(qs[:, 0])
     hot, labels = frame_state(mechanism, path, qs, events, times, near_tol)
     dim = mechanism.legs.dim
-    fig = plt.figure(figsize=style.figsize(size))
+    fig = plt.figure(figsize=style.figsize(size), dpi=style.DPI)
     ax = fig.add_subplot(111, projection="3d" if dim == 3 else None)
     limits = mechanism_limits(mechanism, poses, qs[:, 1:])
     trace = np.asarray(path.gamma(q[:, 0]))[:, :dim]
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=out.parent, prefix=f".{out.name}.", suffix=".gif")
-    os.close(fd)
-    writer = PillowWriter(fps=fps)
     try:
-        with writer.saving(fig, tmp, dpi=style.DPI):
-            w, h = fig.canvas.get_width_height()  # the frame size this matplotlib renders
+        with os.fdopen(fd, "wb") as handle:
+            gif = GifStream(handle, np.linspace(0.0, seconds, len(times) + 1))
             for k in range(len(times)):
                 ax.clear()
                 _frame(ax, mechanism, poses[k], qs[k, 1:], trace, limits, hot[k])
                 ax.set_title(title or style.title(mechanism, path), fontsize=9)
                 note = f"t = {times[k]:5.2f} s   s = {qs[k, 0]:+.3f}"
                 ax_text(ax, dim, note, labels[k])
-                writer.grab_frame()
+                fig.canvas.draw()
+                pixels = np.asarray(fig.canvas.buffer_rgba())
+                gif.add(pixels)
                 if progress:
                     progress(k + 1, len(times))
+            gif.close()
+        h, w = pixels.shape[:2]
         os.chmod(tmp, style.public_mode())
         os.replace(tmp, out)
     finally:
         Path(tmp).unlink(missing_ok=True)
         plt.close(fig)
-    return Animation(out, len(times), (w, h), times, labels, hot)
+    run = float(t[-1] - t[0])
+    return Animation(out, len(times), (w, h), times, labels, hot, gif.seconds,
+                     run / gif.seconds if gif.seconds else 1.0)  # fmt: skip
 
 
 def _frame(ax, mechanism, pose, theta, trace, limits, hot):
