@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import inspect
 import signal
 from typing import Annotated
 
@@ -10,13 +11,13 @@ import typer
 from sccli import __version__
 from sccli.cli import animate, catalog, check, classify, schema, show, track
 from sccli.cli import map as map_cli
+from sccli.cli.examples import epilog
 
 app = typer.Typer(
     name="scp",
     help="\b\nFind and classify every singularity a parallel robot meets along a path,\n"
     "and simulate tracking through them with the singularity-consistent method.",
     no_args_is_help=True,
-    add_completion=False,
     pretty_exceptions_enable=False,
     context_settings={"help_option_names": ["-h", "--help"]},
     rich_markup_mode=None,
@@ -39,17 +40,25 @@ def _root(
     """Singularities of parallel robots along a path (see the app's help)."""
 
 
-app.command()(show.show)
-app.command()(classify.classify)
-app.command()(track.track)
-app.command()(track.compare)
-app.command()(catalog.scenarios)
-app.command()(catalog.mechanisms)
-app.command("map")(map_cli.map_command)
-app.command()(animate.animate)
-app.command()(schema.schema)
-app.command()(schema.validate)
-app.command()(check.check)
+def command(function, name: str | None = None) -> None:
+    """Register a command: its whole first docstring line as the summary `scp --help` shows
+    (click would cut it at the first full stop), its examples at the end of its help."""
+    name = name or function.__name__
+    summary = inspect.getdoc(function).split("\n", 1)[0]
+    app.command(name, short_help=summary, epilog=epilog(name))(function)
+
+
+command(show.show)
+command(classify.classify)
+command(track.track)
+command(track.compare)
+command(check.check)
+command(map_cli.map_command, "map")
+command(animate.animate)
+command(catalog.scenarios)
+command(catalog.mechanisms)
+command(schema.validate)
+command(schema.schema)
 
 
 def main() -> None:

@@ -60,7 +60,7 @@ def animate(
     ] = False,
     sets: SetOption = None,
 ) -> None:
-    """Simulate the scenario's run (as `scp track`) and animate it as a GIF.
+    """Simulate the scenario's run and animate it as a GIF.
 
     The singular chain is highlighted while it passes a singularity and the event's
     kind is written on the frame; planar mechanisms are drawn in the plane, spatial

@@ -60,7 +60,7 @@ def mechanisms(
     quiet: QuietNames = False,
     verbose: Annotated[bool, verbose_option("Also list where each geometry comes from.")] = False,
 ) -> None:
-    """List the built-in mechanism library (mechanisms.yaml), or print one entry as YAML."""
+    """List the mechanism library, or print one entry as YAML."""
     from sccli.report.tables import Column, Sheet
 
     with user_errors():

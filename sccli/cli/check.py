@@ -53,16 +53,14 @@ def check(
         bool, typer.Option("--quiet", "-q", help="Print only the scenarios that do not pass.")
     ] = False,
 ) -> None:
-    """Classify (and track, with --max-error) many scenarios and apply CI gates; one line each.
+    """CI gate: classify (and track) many scenarios, one line each.
+
+    Runs classify on every scenario (and track, with --max-error) in one process and
+    applies the gates.
 
     Exit code 0: every scenario passes; 1: a gate failed; 2: bad input (a file or an option);
     3: a run could not be completed.
 
-    \b
-    Examples:
-      scp check scenarios/ --fail-on S3,S4
-      scp check cell.yaml examples/ --fail-on B --max-error 1e-9 --junit check.xml
-      scp check five_bar_paper hexa_paper --max-error 1e-6 -q
     """
     from sccli.check import check_scenario, parse_gates, scenario_files
     from sccli.check.junit import junit_xml

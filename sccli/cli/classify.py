@@ -88,7 +88,13 @@ def classify(
     plot_format: PlotFormatOption = "png",
     sets: SetOption = None,
 ) -> None:
-    """List every singularity along the path-induced curve: kind, velocity relation, place."""
+    """Every singularity along the path: kind, relation and place.
+
+    Traces the curve eta(q) = 0 that the path induces in (s, theta) space, from the start
+    until it closes, leaves path.s_range, stalls at a Type B point or reaches --max-arc, and
+    locates and classifies every event on it (S1-S4, near-events between --tol and
+    --near-tol).
+    """
     from sccli.api import classify_settings, run_classify
     from sccli.report import events as report
     from sccli.report.files import to_json, write_set

@@ -29,14 +29,14 @@ def schema(
         typer.Option("--out", "-o", metavar="FILE", help="Write the schema to FILE, not stdout."),
     ] = None,
 ) -> None:
-    """Print the JSON Schema (draft-07) of scenario files: every field, type, unit, default.
+    """Print the JSON Schema (draft-07) of scenario files.
 
-    \b
-    Examples:
-      scp schema > scenario.schema.json
-      scp schema -o .vscode/scenario.schema.json
-    Then start a scenario file with
-      # yaml-language-server: $schema=scenario.schema.json
+    Every field with its type, unit, default and meaning, generated from the table the
+    validators use.
+
+    A scenario file that starts with the line
+    "# yaml-language-server: $schema=scenario.schema.json" is then completed and checked by
+    editors with the YAML language server.
     """
     from sccli.report.files import write_atomic
 
@@ -57,13 +57,10 @@ def validate(
     ],
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="Print only the problems.")] = False,
 ) -> None:
-    """Check scenario files without computing: one line per problem (exit 0 all valid, 2 not).
+    """Check scenario files without computing (exit 0 or 2).
 
-    \b
-    Examples:
-      scp validate cell.yaml
-      scp validate examples/*.yaml -q
-      scp validate five_bar_paper hexa_paper
+    One line per invalid file, naming the file and the field.
+
     """
     from sccli.spec import SpecError, load_scenario
 

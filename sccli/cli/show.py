@@ -28,7 +28,11 @@ def show(
     verbose: Annotated[bool, verbose_option("Also print every scale-free measure.")] = False,
     sets: SetOption = None,
 ) -> None:
-    """Show eta, J = [j_s | J_theta], nu and the class of the scenario's start point."""
+    """eta, J, nu and the class of the scenario's start point.
+
+    J = [j_s | J_theta] is the augmented Jacobian and nu the null space function (paper
+    eq. 8-9) at the start; the class is regular, S1..S4 or a near-event.
+    """
     from sccli.report.show import classification_text, point_sheets, render_point
 
     with user_errors():

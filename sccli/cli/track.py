@@ -78,7 +78,7 @@ def track(
     plot_format: PlotFormatOption = "png",
     sets: SetOption = None,
 ) -> None:
-    """Simulate SC tracking (paper eq. 19) through the singularities; write the trajectory.
+    """Simulate SC tracking (paper eq. 19) and write the trajectory.
 
     Writes trajectory.csv and summary.json under --out (with --plot, also the figures);
     prints the run's figures and the singular points passed (-f csv: those as CSV)."""
@@ -160,7 +160,11 @@ def compare(
     verbose: Annotated[bool, verbose_option("Also print how each failing method failed.")] = False,
     sets: SetOption = None,
 ) -> None:
-    """Compare SC with resolved-rate and damped-least-squares tracking of the same path."""
+    """Compare SC with resolved-rate and damped-least-squares tracking.
+
+    All three track the same path with the same duration, rate, gain and integrator; the
+    baselines follow the time law a user would command (see the table's caption).
+    """
     from sccli.api import compare_limits, run_compare
     from sccli.report.trajectory import compare_sheet
 
