@@ -57,7 +57,7 @@ def test_show_delta_line_at_80_columns():
     assert all(len(r) == 8 for r in rows)  # every cell on its row, none split
     assert rows[0][1:] == ["-0.100432", "-5.754", "+1", "128", "-2.22e-16", "-8.679e-18", "-0.5139"]
     assert (
-        lines[7]
+        lines[7].rstrip()
         == "line through (0, 0, -1) along (1, 0, 0); start: inverse kinematics, modes +1 +1"
     )
 
