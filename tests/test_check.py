@@ -133,3 +133,12 @@ def test_junit_report_read_by_junitparser(tmp_path):
     assert failure.message == "--fail-on S3,S4: found S4 at s = 0.733488"
     assert list(suite)[4].result[0].message.startswith(f"{bad}: mechanism: unknown mechanism")
     assert all(case.time >= 0 for case in suite)
+
+
+def test_verbose_gives_every_gate_reason():
+    result = check("examples/five_bar_bifurcation.yaml", "--fail-on", "S4", "-v")
+    assert result.exit_code == 1
+    assert result.stdout == (
+        "FAIL  examples/five_bar_bifurcation.yaml: 2 events: S1 x1, S4 x1; Type B: 1 (trace"
+        " stalled); --fail-on S4: found S4 at s = 0.733488\n"
+    )

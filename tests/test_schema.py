@@ -153,3 +153,12 @@ def test_validate_many_files_one_line_each(tmp_path):
     assert result.stderr == "2 of 3 file(s) invalid\n"
     quiet = runner.invoke(app, ["validate", "-q", *map(str, SHIPPED)])
     assert (quiet.exit_code, quiet.stdout) == (0, "")
+
+
+def test_validate_verbose_says_what_a_file_describes():
+    result = runner.invoke(app, ["validate", "-v", "five_bar_paper"])
+    assert result.exit_code == 0
+    assert result.stdout == (
+        "five_bar_paper: ok: five_bar_paper (planar_rotary_rod, 2 chains); line through"
+        " (0, -1.5) along (-0.7071, 0.7071); explicit theta\n"
+    )

@@ -35,9 +35,10 @@ class ScenarioCheck:
         statuses = {o.status for o in self.outcomes}
         return next((s for s in (ERROR, FAIL) if s in statuses), PASS)
 
-    def line(self) -> str:
-        """One line: status, source and the reasons (the failing ones, when it failed)."""
-        shown = [o for o in self.outcomes if o.status == self.status] or self.outcomes
+    def line(self, every: bool = False) -> str:
+        """One line: status, source and the reasons (only the failing ones when it failed,
+        unless ``every``)."""
+        shown = self.outcomes if every else [o for o in self.outcomes if o.status == self.status]
         reasons = "; ".join(o.message for o in shown)
         return f"{self.status.upper():<5} {self.source}: {reasons}"
 

@@ -52,6 +52,10 @@ def check(
     quiet: Annotated[
         bool, typer.Option("--quiet", "-q", help="Print only the scenarios that do not pass.")
     ] = False,
+    verbose: Annotated[
+        bool,
+        typer.Option("--verbose", "-v", help="Give every gate's reason, also for failing ones."),
+    ] = False,
 ) -> None:
     """CI gate: classify (and track) many scenarios, one line each.
 
@@ -77,7 +81,7 @@ def check(
         result = check_scenario(source, gates)
         checks.append(result)
         if not quiet or result.status != "pass":
-            out.print(result.line(), soft_wrap=True, markup=False, highlight=False)
+            out.print(result.line(verbose), soft_wrap=True, markup=False, highlight=False)
     if junit is not None:
         write_atomic(junit, junit_xml(checks))
         err.print(f"wrote {junit}", soft_wrap=True)

@@ -56,6 +56,10 @@ def validate(
         typer.Argument(metavar="FILE...", help="Scenario files or built-in scenario names."),
     ],
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="Print only the problems.")] = False,
+    verbose: Annotated[
+        bool,
+        typer.Option("--verbose", "-v", help="Say what each valid file describes."),
+    ] = False,
 ) -> None:
     """Check scenario files without computing (exit 0 or 2).
 
@@ -67,12 +71,16 @@ def validate(
     bad = 0
     for name in files:
         try:
-            load_scenario(name)
+            sc_ = load_scenario(name)
         except SpecError as e:
             bad += 1
             out.print(str(e), soft_wrap=True, markup=False)
             continue
-        if not quiet:
+        if verbose:
+            m = sc_.mechanism
+            about = f"{m.name} ({m.kind}, {m.n} chains); {sc_.path.describe()}; {sc_.start_note}"
+            out.print(f"{name}: ok: {about}", soft_wrap=True, markup=False)
+        elif not quiet:
             out.print(f"{name}: ok", soft_wrap=True, markup=False)
     if bad:
         err.print(f"{bad} of {len(files)} file(s) invalid", soft_wrap=True)

@@ -139,7 +139,7 @@ class ArcPosition:
 
     def describe(self) -> str:
         about = "" if self.axis is None else f" about axis {_fmt(self.axis)}"
-        return f"arc of radius {self.radius:.4g} about {_fmt(self.center)}{about}"
+        return f"arc of radius {self.radius:.4g} centred at {_fmt(self.center)}{about}"
 
 
 @dataclass(frozen=True)
