@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+import time
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
@@ -26,7 +27,8 @@ sys.path[:0] = [str(HERE), str(HERE.parent)]
 
 import paper_claims  # noqa: E402
 
-from sccli import __version__, workspace  # noqa: E402
+from sccli import __version__  # noqa: E402
+from sccli.core import workspace  # noqa: E402
 from sccli.report import figures_track as ft  # noqa: E402
 from sccli.report.animate import animate  # noqa: E402
 from sccli.report.figures_classify import (  # noqa: E402
@@ -61,16 +63,33 @@ HEXA = {
 }  # fmt: skip
 
 
-def track_figures(ex, table: dict, figdir: Path) -> list[tuple[str, str, str]]:
+class Steps:
+    """Progress on stderr: one line per step with its number and the time so far."""
+
+    def __init__(self, total: int):
+        self.total, self.done, self.start = total, 0, time.perf_counter()
+
+    def __call__(self, what: str) -> None:
+        self.done += 1
+        elapsed = time.perf_counter() - self.start
+        print(f"[{self.done:>2}/{self.total}] {elapsed:6.1f} s  {what}", file=sys.stderr,
+              flush=True)  # fmt: skip
+
+
+def track_figures(ex, table: dict, figdir: Path, step=None) -> list[tuple[str, str, str]]:
     made = []
     for stem, (func, fig_no, caption) in table.items():
+        if step:
+            step(f"drawing {stem}.png")
         func(ex.mechanism, ex.path, ex.track, figdir / f"{stem}.png")
         made.append((stem, fig_no, caption))
     return made
 
 
-def extra_figures(five, hexa, figdir: Path, gif: bool) -> list[tuple[str, str, str]]:
+def extra_figures(five, hexa, figdir: Path, gif: bool, step=None) -> list[tuple[str, str, str]]:
+    step = step or (lambda what: None)
     m, p = five.mechanism, five.path
+    step("mapping the five-bar's workspace (400-node grid) and the other pictures")
     wmap = workspace.workspace_map(m, resolution=400)
     start = (p.gamma(five.scenario.q0[0]), five.scenario.q0[1:])
     plot_map(wmap, m, figdir / "five_bar_map.png", path=p,
@@ -90,6 +109,7 @@ def extra_figures(five, hexa, figdir: Path, gif: bool) -> list[tuple[str, str, s
         ("hexa_classify_measures", "(scp classify --plot)", "The same for the HEXA-type run."),
     ]  # fmt: skip
     if gif:
+        step("animating the five-bar run (70 frames)")
         animate(m, p, five.track.t, five.track.q, figdir / "five_bar_run.gif",
                 events=paper_claims.events(five), fps=10, frames=70)  # fmt: skip
         made.append(("five_bar_run", "(scp animate)", "The run as an animation."))
@@ -151,12 +171,16 @@ def report(five, hexa, five_figs, hexa_figs, extra) -> str:
 
 def main(out: Path, gif: bool = True) -> Path:
     figdir = out / "figures"
+    step = Steps(2 + len(FIVE_BAR) + len(HEXA) + 1 + gif + 1)
+    step("classifying and tracking five_bar_paper")
     five = paper_claims.run_example("five_bar_paper")
+    step("classifying and tracking hexa_paper")
     hexa = paper_claims.run_example("hexa_paper")
-    five_figs = track_figures(five, FIVE_BAR, figdir)
-    hexa_figs = track_figures(hexa, HEXA, figdir)
-    extra = extra_figures(five, hexa, figdir, gif)
+    five_figs = track_figures(five, FIVE_BAR, figdir, step)
+    hexa_figs = track_figures(hexa, HEXA, figdir, step)
+    extra = extra_figures(five, hexa, figdir, gif, step)
     target = out / "reproduction.md"
+    step(f"writing {target}")
     write_atomic(target, report(five, hexa, five_figs, hexa_figs, extra))
     return target
 
