@@ -46,7 +46,7 @@ def plot_classify_path(mechanism, path, result, out, fmt=None, title=None, resol
                     alpha=0.18)  # fmt: skip
         for k, poly in enumerate(zero_contour(wmap.x, wmap.y, wmap.jtheta[0])):
             ax.plot(*poly.T, "-", color=style.KIND_STYLE["S1"][0], lw=1.4, alpha=0.8,
-                    label="det J_theta = 0" if k == 0 else None)  # fmt: skip
+                    label=r"$\det J_\theta = 0$" if k == 0 else None)  # fmt: skip
         bounds = (wmap.x[0], wmap.x[-1], wmap.y[0], wmap.y[-1])
         _, line = workspace.path_polyline(path, bounds)
         if len(line):
@@ -59,23 +59,23 @@ def plot_classify_path(mechanism, path, result, out, fmt=None, title=None, resol
     q0 = np.asarray(result.q_start)
     draw_mechanism(ax, mechanism, path.gamma(q0[0]), q0[1:], labels=dim == 2)
     marked = []
+    centre = visited.mean(axis=0) if len(visited) else np.zeros(dim)
     for ev in event_dicts(result.events):
         xy = _pose_xy(path, ev["s"], dim)
         label = style.event_label(ev)
         ax.plot(*[[v] for v in xy], **style.kind_style(ev["kind"], ev["near"]), zorder=6)
-        stack = sum(np.linalg.norm(m["xy"] - xy) < 1e-2 for m in marked)
-        if dim == 2:
-            ax.annotate(label, xy, textcoords="offset points", xytext=(7, 4 - 10 * stack),
-                        fontsize=7)  # fmt: skip
-        else:
-            ax.text(*xy, label, fontsize=7)
+        again = any(m["label"] == label and np.linalg.norm(m["xy"] - xy) < 1e-2 for m in marked)
+        if dim == 2 and not again:  # a closed curve meets the same point again: noted once
+            style.chain_note(ax, ev, xy, centre + np.array([0.0, 1e-3]))
+        elif dim == 3 and not again and ev["kind"] != "S2":
+            ax.text(*xy, " " + ",".join(map(str, ev["chains"])), fontsize=7)
         marked.append({"kind": ev["kind"], "label": label, "s": ev["s"], "arc": ev["arc"],
                        "xy": xy})  # fmt: skip
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     if dim == 3:
         ax.set_zlabel("z (m)")
-    _kind_legend(ax, marked)
+    _kind_legend(ax, event_dicts(result.events))
     ax.set_title(title or style.title(mechanism, path, "events along the path"), fontsize=9)
     fig.tight_layout()
     return _save(fig, out, fmt, marked)
@@ -93,14 +93,9 @@ def _reach_box(mechanism, margin=0.25):
     return (x0 - pad, x1 + pad, y0 - pad, y1 + pad)
 
 
-def _kind_legend(ax, marked) -> None:
-    from matplotlib.lines import Line2D
-
-    handles, labels = ax.get_legend_handles_labels()
-    for kind in dict.fromkeys(m["kind"] for m in marked):
-        handles.append(Line2D([], [], **style.kind_style(kind)))
-        labels.append(kind)
-    ax.legend(handles, labels, loc="upper right", fontsize=7)
+def _kind_legend(ax, events) -> None:
+    handles, _ = ax.get_legend_handles_labels()
+    ax.legend(handles=handles + style.kind_markers(events), loc="upper right", fontsize=7)
 
 
 def plot_classify_measures(mechanism, path, result, out, fmt=None, title=None):
@@ -112,11 +107,13 @@ def plot_classify_measures(mechanism, path, result, out, fmt=None, title=None):
     events = event_dicts(result.events)
     arc = np.asarray(c.arc, float)
     theta = np.asarray(c.theta, float)
-    series = [(f"theta-measure, chain {i + 1}", theta[:, i], {}) for i in range(theta.shape[1])]
+    series = [(rf"$\theta$-measure, chain {i + 1}", theta[:, i], {})
+              for i in range(theta.shape[1])]  # fmt: skip
     # the chains use the colour cycle; s and nu are told apart by dark grey line styles
-    series += [("s-measure", np.asarray(c.s, float), {"color": "#444444", "ls": "--", "lw": 1.1}),
-               ("nu-measure", np.asarray(c.nu, float), {"color": "#444444", "ls": ":",
-                                                       "lw": 1.3})]  # fmt: skip
+    series += [("$s$-measure", np.asarray(c.s, float), {"color": "#444444", "ls": "--",
+                                                        "lw": 1.1}),
+               (r"$\nu$-measure", np.asarray(c.nu, float), {"color": "#444444", "ls": ":",
+                                                            "lw": 1.3})]  # fmt: skip
     lowest = 1.0
     for k, (label, values, kw) in enumerate(series):
         x, y = _with_events(arc, values, events, k, theta.shape[1])
@@ -124,26 +121,27 @@ def plot_classify_measures(mechanism, path, result, out, fmt=None, title=None):
         lowest = min(lowest, float(np.min(y)) if y.size else 1.0)
         ax.semilogy(x, y, label=label, **kw)
     st = result.settings
-    ax.axhline(st.tol, color=style.OKABE_ITO["vermillion"], ls="--", lw=0.9)
-    ax.axhline(st.near_tol, color=style.OKABE_ITO["orange"], ls=":", lw=0.9)
-    ax.annotate(f"tol = {st.tol:g}", (0.005, st.tol), xycoords=("axes fraction", "data"),
-                xytext=(0, 2), textcoords="offset points", fontsize=7)  # fmt: skip
-    ax.annotate(f"near_tol = {st.near_tol:g}", (0.005, st.near_tol),
-                xycoords=("axes fraction", "data"), xytext=(0, 2), textcoords="offset points",
-                fontsize=7)  # fmt: skip
+    ax.axhline(st.tol, color=style.OKABE_ITO["vermillion"], ls="--", lw=0.9,
+               label=f"tol = {st.tol:g} (singular below)")  # fmt: skip
+    ax.axhline(st.near_tol, color=style.OKABE_ITO["orange"], ls=":", lw=0.9,
+               label=f"near_tol = {st.near_tol:g} (near below)")  # fmt: skip
     marked = []
     for ev in events:
         y = max(float(ev["measure"]), floor)
         ax.plot([ev["arc"]], [y], **style.kind_style(ev["kind"], ev["near"]), zorder=6)
         label = style.event_label(ev)
-        ax.annotate(label, (ev["arc"], y), textcoords="offset points", xytext=(4, 4),
-                    fontsize=7)  # fmt: skip
+        if ev["kind"] != "S2":  # the chain's number right of the dip's marker
+            ax.annotate(",".join(map(str, ev["chains"])), (ev["arc"], y),
+                        textcoords="offset points", xytext=(8, 0), va="center",
+                        fontsize=7)  # fmt: skip
         marked.append({"kind": ev["kind"], "label": label, "arc": ev["arc"], "s": ev["s"],
                        "xy": np.array([ev["arc"], y])})  # fmt: skip
     ax.set_ylim(max(min(st.tol * 1e-2, lowest / 5), floor / 5), 2.0)
     ax.set_xlabel("arc length along the path-induced curve (scaled, m)")
     ax.set_ylabel("scale-free measure")
-    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7)
+    handles, _ = ax.get_legend_handles_labels()
+    ax.legend(handles=handles + style.kind_markers(events), loc="upper left",
+              bbox_to_anchor=(1.01, 1.0), fontsize=7)  # fmt: skip
     ax.set_title(title or style.title(mechanism, path, "singularity measures"), fontsize=9)
     fig.tight_layout()
     return _save(fig, out, fmt, marked)

@@ -85,17 +85,15 @@ def draw_mechanism(
             artists += ax.plot(*coords[:dim], "o", color=tint, ms=3.5, mfc="white", zorder=4)
             base = [[poly[0, k]] for k in range(dim)]
             artists += ax.plot(*base, "s", color=OKABE_ITO["black"], ms=5, zorder=4)
-            if labels and dim == 2:
-                artists.append(
-                    ax.annotate(
-                        str(i + 1),
-                        poly[0],
-                        textcoords="offset points",
-                        xytext=(0, -11),
-                        ha="center",
-                        fontsize=8,
-                    )
-                )
+            if labels and dim == 3:  # the chain's number beside its base joint
+                artists.append(ax.text(*poly[0], f" {i + 1}", fontsize=8, zorder=7))
+            elif labels:  # outside the base, away from the other bases: off the links
+                away = poly[0] - lines[:, 0].mean(axis=0)
+                norm = float(np.linalg.norm(away))
+                dx, dy = (11 * away / norm) if norm > 1e-12 else (0.0, -11.0)
+                artists.append(ax.annotate(str(i + 1), poly[0], textcoords="offset points",
+                                           xytext=(dx, dy), ha="center", va="center",
+                                           fontsize=8))  # fmt: skip
     outline = _platform_outline(mechanism, pose) if chains is None else None
     if outline is not None:
         color = GREY if ghost else OKABE_ITO["black"]

@@ -78,7 +78,7 @@ def plot_joint_curves(mechanism, path, run, out, fmt=None, title=None) -> Figure
     psi = np.unwrap(mechanism.passive(path.gamma(q[:, 0]), q[:, 1:]), axis=0)
     fig, axes = style.new_figure(1, 2, size=(10.0, 4.6))
     marked = []
-    spaces = (("active", theta, "theta"), ("passive", psi, "psi"))
+    spaces = (("active", theta, r"\theta"), ("passive", psi, r"\psi"))
     events = event_dicts(run.events)
     for ax, (name, series, sym) in zip(axes[0], spaces, strict=False):
         deg = np.degrees(series)
@@ -90,16 +90,18 @@ def plot_joint_curves(mechanism, path, run, out, fmt=None, title=None) -> Figure
             xy = np.degrees(_same_branch(val, _at(t, series, ev["t"])))
             ax.plot(*xy, **style.kind_style(ev["kind"], ev["near"]), zorder=5)
             label = style.event_label(ev)
-            ax.annotate(label, xy, textcoords="offset points", xytext=(5, 4), fontsize=7)
+            style.chain_note(ax, ev, xy, deg.mean(axis=0))
             marked.append({"kind": ev["kind"], "label": label, "t": ev["t"], "xy": xy,
                            "space": name})  # fmt: skip
-        ax.set_xlabel(f"{sym}_1 (deg)")
-        ax.set_ylabel(f"{sym}_2 (deg)")
+        ax.set_xlabel(f"${sym}_1$ (deg)")
+        ax.set_ylabel(f"${sym}_2$ (deg)")
         ax.set_title(f"{name}-joint space")
         ax.set_aspect("equal", adjustable="datalim")
-    axes[0, 0].legend(loc="best")
+    handles, _ = axes[0, 0].get_legend_handles_labels()
+    handles += style.kind_markers(events)
+    fig.legend(handles=handles, loc="lower center", ncol=len(handles), fontsize=8)
     fig.suptitle(title or style.title(mechanism, path, "path-induced curve (Fig. 3)"))
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.08, 1, 1))  # room for the legend below
     return _save(fig, out, fmt, marked)
 
 
@@ -115,8 +117,11 @@ def plot_frames(mechanism, path, run, out, fmt=None, title=None, count=12) -> Fi
     for k in picks:
         draw_mechanism(ax, mechanism, path.gamma(q[k, 0]), q[k, 1:], ghost=True)
     trace = np.asarray(path.gamma(q[:, 0]))[:, :dim]
-    ax.plot(*trace.T, "-", color=style.PATH_COLOR, lw=1.8, label="path (visited part)", zorder=5)
-    draw_mechanism(ax, mechanism, path.gamma(q[0, 0]), q[0, 1:], labels=dim == 2)
+    ax.plot(*trace.T, "-", color=style.PATH_COLOR, lw=2.4 if dim == 3 else 1.8,
+            label="path (visited part)", zorder=5)  # fmt: skip
+    ax.plot(*[[v] for v in trace[0]], ">", color=style.PATH_COLOR, ms=7, zorder=6,
+            label="start of the path")  # fmt: skip
+    draw_mechanism(ax, mechanism, path.gamma(q[0, 0]), q[0, 1:], labels=True)
     marked = []
     for ev in event_dicts(run.events):
         eq = np.asarray([ev["s"], *ev["theta"]])
@@ -129,47 +134,43 @@ def plot_frames(mechanism, path, run, out, fmt=None, title=None, count=12) -> Fi
         ax.plot(*[[v] for v in xy], **style.kind_style(ev["kind"], ev["near"]), zorder=6)
         marked.append({"kind": ev["kind"], "label": style.event_label(ev), "t": ev["t"],
                        "xy": xy})  # fmt: skip
-    _label_groups(ax, marked, dim)
     poses = path.gamma(q[picks, 0])
     limits = mechanism_limits(mechanism, poses, q[picks, 1:])
     style.workspace_axes(ax, limits)
-    ax.legend(loc="upper right")
+    handles, _ = ax.get_legend_handles_labels()
+    ax.legend(handles=handles + _group_handles(marked), loc="upper center", fontsize=7,
+              bbox_to_anchor=(0.5, -0.12 if dim == 2 else -0.02), ncol=2)  # fmt: skip
     ax.set_title(title or style.title(mechanism, path, f"motion, {count} frames (Fig. 4)"),
                  fontsize=9)  # fmt: skip
     fig.tight_layout()
     return _save(fig, out, fmt, marked)
 
 
-def _label_groups(ax, marked, dim) -> None:
-    """One label per place and kind: ``S1 (chain 6), t = 1.21, 3.38 s`` or ``..., 8 passes``."""
+def _group_handles(marked) -> list:
+    """One legend entry per kind and chain: the singular chain's colour and the kind's marker,
+    with the times: ``S1 (chain 6): t = 1.21, 3.38 s`` or ``..., 8 passes, t = ... s``."""
+    from matplotlib.lines import Line2D
+
     groups: dict = {}
     for m in marked:
-        key = (m["label"], tuple(np.round(m["xy"], 2)))
-        groups.setdefault(key, []).append(m)
-    for row, ((label, _), items) in enumerate(groups.items()):
+        groups.setdefault(m["label"], []).append(m)
+    handles = []
+    for label, items in groups.items():
         times = [m["t"] for m in items]
         if len(times) <= 3:
-            text = f"{label}, t = " + ", ".join(f"{x:.2f}" for x in times) + " s"
+            text = f"{label}: t = " + ", ".join(f"{x:.2f}" for x in times) + " s"
         else:
-            text = f"{label}, {len(times)} passes, t = {times[0]:.2f} ... {times[-1]:.2f} s"
-        xy = items[0]["xy"]
-        if dim == 2:
-            ax.annotate(text, xy, textcoords="offset points", xytext=(8, -12), fontsize=7,
-                        bbox={"fc": "white", "ec": "none", "alpha": 0.7, "pad": 0.5})  # fmt: skip
-        else:
-            ax.text2D(
-                0.0,
-                0.93 - 0.035 * row,
-                text,
-                transform=ax.transAxes,
-                fontsize=7,
-                color=style.KIND_STYLE.get(items[0]["kind"], style.KIND_STYLE["S4"])[0],
-            )
+            text = f"{label}: {len(times)} passes, t = {times[0]:.2f} ... {times[-1]:.2f} s"
+        kind, near = items[0]["kind"], items[0]["label"].startswith("near-")
+        marker = style.kind_style(kind, near)
+        handles.append(Line2D([], [], lw=3.0, label=text, **{**marker, "linestyle": "-"}))
+    return handles
 
 
 def _mark_times(axes, events, label_axis=0) -> list:
-    """A vertical line per event on every axes; one label per cluster of events closer
-    than 1 % of the time axis (e.g. an S1 and the near-S3 next to it)."""
+    """A vertical line per event on every axes, and above the top axes (outside the data)
+    the chains of each cluster of events closer than 1 % of the time axis (e.g. an S1 and
+    the near-S3 next to it); the legend (:func:`style.event_handles`) names the kinds."""
     marked, clusters = [], []
     span = max((ax.dataLim.x1 - ax.dataLim.x0 for ax in axes), default=1.0) or 1.0
     for ev in sorted(events, key=lambda e: e["t"]):
@@ -178,17 +179,33 @@ def _mark_times(axes, events, label_axis=0) -> list:
         for ax in axes:
             ax.axvline(ev["t"], color=color, ls=ls, lw=1.0)
         label = style.event_label(ev)
+        chains = ",".join(map(str, ev["chains"])) if ev["kind"] != "S2" else "S2"
         if clusters and ev["t"] - clusters[-1][0] < 0.01 * span:
-            clusters[-1][1].append(label)
+            clusters[-1][1].append(chains)
         else:
-            clusters.append((ev["t"], [label], color))
+            clusters.append((ev["t"], [chains], color))
         marked.append({"kind": ev["kind"], "label": label, "t": ev["t"]})
-    for t, labels, color in clusters:
-        axes[label_axis].annotate(" + ".join(dict.fromkeys(labels)), (t, 1.0),
-                                  xycoords=("data", "axes fraction"), xytext=(2, -2),
-                                  textcoords="offset points", rotation=90, va="top", fontsize=7,
-                                  color=color)  # fmt: skip
+    for t, chains, color in clusters:
+        axes[label_axis].annotate("+".join(dict.fromkeys(chains)), (t, 1.0),
+                                  xycoords=("data", "axes fraction"), xytext=(0, 2),
+                                  textcoords="offset points", ha="center", va="bottom",
+                                  fontsize=7, color=color)  # fmt: skip
     return marked
+
+
+def _kind_lines(events) -> list:
+    """Legend handles of the event lines: one per kind (number above the line: its chain)."""
+    from matplotlib.lines import Line2D
+
+    handles = {}
+    for ev in events:
+        label = f"near-{ev['kind']}" if ev["near"] else ev["kind"]
+        if label not in handles:
+            color = style.KIND_STYLE.get(ev["kind"], style.KIND_STYLE["S4"])[0]
+            text = label if ev["kind"] == "S2" else f"{label} (chain above the line)"
+            handles[label] = Line2D([], [], color=color, ls=":" if ev["near"] else "--",
+                                    lw=1.0, label=text)  # fmt: skip
+    return list(handles.values())
 
 
 def plot_errors(mechanism, path, run, out, fmt=None, title=None) -> Figure:
@@ -198,15 +215,20 @@ def plot_errors(mechanism, path, run, out, fmt=None, title=None) -> Figure:
     ax = axes[0, 0]
     floor = np.finfo(float).tiny
     for i in range(eta.shape[1]):
-        ax.semilogy(t, np.maximum(eta[:, i], floor), label=f"|eta_{i + 1}|")
+        ax.semilogy(t, np.maximum(eta[:, i], floor), label=rf"$|\eta_{{{i + 1}}}|$")
     positive = eta[eta > 0]
     if positive.size:
         ax.set_ylim(max(positive.min() * 0.5, 1e-18), positive.max() * 3)
-    marked = _mark_times([ax], event_dicts(run.events))
-    ax.set_xlabel("t (s)")
-    ax.set_ylabel("|eta_i| (m^2)")
-    ax.legend(loc="best", ncol=2)
-    ax.set_title(title or style.title(mechanism, path, "system errors (Fig. 5)"), fontsize=9)
+    events = event_dicts(run.events)
+    marked = _mark_times([ax], events)
+    ax.set_xlabel("$t$ (s)")
+    unit = style.eta_unit(mechanism)
+    ax.set_ylabel(r"$|\eta_i|$" + (f" ({unit})" if unit else ""))
+    handles, _ = ax.get_legend_handles_labels()
+    ax.legend(handles=handles + _kind_lines(events), loc="upper left", bbox_to_anchor=(1.01, 1.0),
+              fontsize=7)  # fmt: skip
+    ax.set_title(title or style.title(mechanism, path, "system errors (Fig. 5)"), fontsize=9,
+                 pad=12)  # fmt: skip
     fig.tight_layout()
     return _save(fig, out, fmt, marked)
 
@@ -219,20 +241,27 @@ def plot_histories(mechanism, path, run, out, fmt=None, title=None) -> Figure:
     unit = actuator_unit(mechanism)
     fig, axes = style.new_figure(4, 1, size=(8.0, 8.4), sharex=True)
     axes = axes[:, 0]
-    axes[0].plot(t, q[:, 0], color=style.OKABE_ITO["black"])
-    axes[0].set_ylabel("s (m)")
-    rows = ((axes[1], d, "d_{i}{i}", "d_ii"), (axes[2], q[:, 1:], "theta_{i}", f"theta_i ({unit})"),
-            (axes[3], qdot[:, 1:], "thetadot_{i}", f"thetadot_i ({unit}/s)"))  # fmt: skip
+    axes[0].plot(t, q[:, 0], color=style.OKABE_ITO["black"], label="$s$")
+    axes[0].set_ylabel("$s$ (m)")
+    eta = style.eta_unit(mechanism)
+    d_unit = f" ({eta}/{unit})" if eta and unit == "rad" else (" (m)" if eta else "")
+    rows = ((axes[1], d, "$d_{{{i}{i}}}$", "$d_{ii}$" + d_unit),
+            (axes[2], q[:, 1:], r"$\theta_{{{i}}}$", rf"$\theta_i$ ({unit})"),
+            (axes[3], qdot[:, 1:], r"$\dot\theta_{{{i}}}$",
+             rf"$\dot\theta_i$ ({unit}/s)"))  # fmt: skip
     for ax, series, name, ylabel in rows:
         for i in range(series.shape[1]):
             ax.plot(t, series[:, i], label=name.format(i=i + 1))
         ax.set_ylabel(ylabel)
         ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7)
     axes[1].axhline(0.0, color=style.GREY, lw=0.8)
-    marked = _mark_times(axes, event_dicts(run.events))
-    axes[-1].set_xlabel("t (s)")
+    events = event_dicts(run.events)
+    marked = _mark_times(axes, events)
+    axes[0].legend(handles=_kind_lines(events), loc="upper left", bbox_to_anchor=(1.01, 1.0),
+                   fontsize=7)  # fmt: skip
+    axes[-1].set_xlabel("$t$ (s)")
     axes[0].set_title(title or style.title(mechanism, path, "time histories (Fig. 7)"),
-                      fontsize=9)  # fmt: skip
+                      fontsize=9, pad=12)  # fmt: skip
     fig.tight_layout()
     return _save(fig, out, fmt, marked)
 

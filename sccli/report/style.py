@@ -13,7 +13,6 @@ from __future__ import annotations
 import io
 import os
 import tempfile
-import textwrap
 from pathlib import Path
 
 #: Okabe-Ito colours by name.
@@ -196,10 +195,69 @@ def public_mode() -> int:
     return 0o666 & ~mask
 
 
-def title(mechanism, path=None, what: str = "", width: int = 80) -> str:
-    """Figure title naming the mechanism and the path, wrapped at ``width`` characters."""
+def title(mechanism, path=None, what: str = "", width: int = 72) -> str:
+    """A one-line figure title: what it shows and the mechanism, and the path when the whole
+    fits in ``width`` characters (titles never wrap)."""
     name = getattr(mechanism, "name", str(mechanism))
     text = f"{what}: {name}" if what else name
     if path is not None and hasattr(path, "describe"):
-        text += f", {path.describe()}"
-    return "\n".join(textwrap.wrap(text, width)) if width else text
+        longer = f"{text}, {path.describe()}"
+        if len(longer) <= width:
+            return longer
+    return text
+
+
+def event_handles(events, line: bool = False) -> list:
+    """Legend handles, one per distinct event label (``S1 (chain 2)``, ``near-S2``, ...) in
+    order: the kind's marker (hollow for near-events), or with ``line`` the dashed (dotted
+    for near-events) line that marks it on a time axis."""
+    from matplotlib.lines import Line2D
+
+    handles, seen = [], set()
+    for ev in events:
+        label = event_label(ev)
+        if label in seen:
+            continue
+        seen.add(label)
+        kind, near = _get(ev, "kind"), bool(_get(ev, "near", False))
+        if line:
+            color = KIND_STYLE.get(kind, KIND_STYLE["S4"])[0]
+            handles.append(Line2D([], [], color=color, ls=":" if near else "--", lw=1.0,
+                                  label=label))  # fmt: skip
+        else:
+            handles.append(Line2D([], [], label=label, **kind_style(kind, near)))
+    return handles
+
+
+def kind_markers(events) -> list:
+    """Legend handles of event markers: one per kind and nearness, in order (a number beside
+    a marker names its chain; see :func:`chain_note`)."""
+    from matplotlib.lines import Line2D
+
+    handles: dict = {}
+    for ev in events:
+        kind, near = _get(ev, "kind"), bool(_get(ev, "near", False))
+        label = f"near-{kind}" if near else str(kind)
+        text = label if kind == "S2" else f"{label} (number beside it: chain)"
+        handles.setdefault(label, Line2D([], [], label=text, **kind_style(kind, near)))
+    return list(handles.values())
+
+
+def chain_note(ax, event, xy, centre, size: float = 10.0) -> None:
+    """Write the event's chain(s) beside its marker at ``xy``, ``size`` points away from
+    ``centre`` (the middle of what is drawn), so the number sits off the curve."""
+    import numpy as np
+
+    if _get(event, "kind") == "S2":
+        return
+    away = np.asarray(xy, float) - np.asarray(centre, float)
+    away = size * away / (float(np.linalg.norm(away)) or 1.0)
+    ax.annotate(",".join(map(str, _get(event, "chains", ()))), tuple(xy),
+                textcoords="offset points", xytext=tuple(away), ha="center", va="center",
+                fontsize=7)  # fmt: skip
+
+
+def eta_unit(mechanism) -> str:
+    """The unit of ``eta_i`` in mathtext: m² for leg models (``eta = (|r|^2 - m^2) / 2``),
+    none for equation mechanisms (their constraints carry the user's units)."""
+    return "" if getattr(mechanism, "kind", "") == "equations" else "m$^2$"
