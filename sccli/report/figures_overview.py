@@ -13,7 +13,7 @@ import numpy as np
 from sccli.core import sc, workspace
 from sccli.report import style
 from sccli.report.figures_mechanism import draw_mechanism
-from sccli.report.figures_track import _mark_times, _save, event_dicts
+from sccli.report.figures_track import _kind_lines, _mark_times, _save, event_dicts
 from sccli.report.map_plot import zero_contour
 
 
@@ -31,19 +31,23 @@ def plot_overview(mechanism, path, run, out, fmt=None, title=None, count=14, res
     _workspace_panel(left, mechanism, path, t, q, events, count, resolution)
     top, bottom = axes[0, 1], axes[1, 1]
     top.plot(t, q[:, 0], color=style.OKABE_ITO["black"])
-    top.set_ylabel("s (m)")
+    top.set_ylabel("$s$ (m)")
     top.tick_params(labelbottom=False)
     lin = sc.linearize(mechanism, path, q)
     d = lin.d_theta if lin.diagonal else np.diagonal(lin.d_theta, axis1=-2, axis2=-1)
     for i in range(d.shape[1]):
-        bottom.plot(t, d[:, i], color=style.CYCLE[i % len(style.CYCLE)], label=f"d_{i + 1}{i + 1}")
+        bottom.plot(
+            t, d[:, i], color=style.CYCLE[i % len(style.CYCLE)], label=f"$d_{{{i + 1}{i + 1}}}$"
+        )
     bottom.axhline(0.0, color=style.GREY, lw=0.8)
-    bottom.set_ylabel("d_ii (m^2)")
-    bottom.set_xlabel("t (s)")
-    bottom.legend(loc="lower left", ncol=d.shape[1], fontsize=7)
+    bottom.set_ylabel("$d_{ii}$ (m$^2$/rad)")
+    bottom.set_xlabel("$t$ (s)")
     marked = _mark_times([top, bottom], events)
-    top.set_title("path parameter and diagonal of J_theta: s pauses where a d_ii = 0",
-                  fontsize=9)  # fmt: skip
+    bottom.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7)
+    top.legend(handles=_kind_lines(events), loc="upper left", bbox_to_anchor=(1.01, 1.0),
+               fontsize=7)  # fmt: skip
+    top.set_title(r"$s$ and the diagonal of $J_\theta$: $s$ pauses where a $d_{ii} = 0$",
+                  fontsize=9, pad=12)  # fmt: skip
     fig.suptitle(title or style.title(mechanism, path, "singularity-consistent tracking"))
     fig.tight_layout()
     return _save(fig, out, fmt, marked)
@@ -56,13 +60,14 @@ def _workspace_panel(ax, mechanism, path, t, q, events, count, resolution):
                 alpha=0.18)  # fmt: skip
     for k, poly in enumerate(zero_contour(wmap.x, wmap.y, wmap.jtheta[0])):
         ax.plot(*poly.T, "-", color=style.KIND_STYLE["S1"][0], lw=1.0, alpha=0.7,
-                label="det J_theta = 0 (reach boundary)" if k == 0 else None)  # fmt: skip
+                label=r"$\det J_\theta = 0$ (reach boundary)" if k == 0 else None)  # fmt: skip
     for k in np.linspace(0, len(t) - 1, count).round().astype(int):
         draw_mechanism(ax, mechanism, path.gamma(q[k, 0]), q[k, 1:], ghost=True)
     trace = np.asarray(path.gamma(q[:, 0]))[:, :2]
     ax.plot(*trace.T, "-", color=style.PATH_COLOR, lw=2.0, label="path", zorder=5)
     draw_mechanism(ax, mechanism, path.gamma(q[0, 0]), q[0, 1:], labels=True)
     seen = set()
+    centre = np.nanmean(trace, axis=0)
     for ev in events:
         eq = np.asarray([ev["s"], *ev["theta"]])
         pose = path.gamma(eq[0])
@@ -73,10 +78,9 @@ def _workspace_panel(ax, mechanism, path, t, q, events, count, resolution):
         label = style.event_label(ev)
         ax.plot(*xy, **style.kind_style(ev["kind"], ev["near"]), zorder=6)
         key = (label, tuple(np.round(xy, 2)))
-        if key not in seen:
+        if key not in seen:  # the chain beside its marker, once per place
             seen.add(key)
-            ax.annotate(label, xy, textcoords="offset points", xytext=(7, -12), fontsize=7,
-                        bbox={"fc": "white", "ec": "none", "alpha": 0.7, "pad": 0.5})  # fmt: skip
+            style.chain_note(ax, ev, xy, centre + np.array([1e-3, 0.0]))
     lo = np.nanmin(trace, axis=0)
     hi = np.nanmax(trace, axis=0)
     box = np.array([[lo[0], hi[0]], [lo[1], hi[1]]])
@@ -89,5 +93,7 @@ def _workspace_panel(ax, mechanism, path, t, q, events, count, resolution):
     ax.set_aspect("equal")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
-    ax.legend(loc="upper right", fontsize=7)
+    handles, _ = ax.get_legend_handles_labels()
+    ax.legend(handles=handles + style.kind_markers(events), loc="upper center",
+              bbox_to_anchor=(0.5, -0.13), ncol=2, fontsize=7)  # fmt: skip
     ax.set_title("motion along the line, singular chains at the events", fontsize=9)

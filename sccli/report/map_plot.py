@@ -101,6 +101,7 @@ def plot_map(wmap, mechanism, out, path=None, events=(), start=None, fmt=None, t
     result = MapFigure(out)
     bounds = (wmap.x[0], wmap.x[-1], wmap.y[0], wmap.y[-1])
     s_line, xy_line = path_polyline(path, bounds) if path is not None else ((), np.zeros((0, 2)))
+    centre = np.array([(bounds[0] + bounds[1]) / 2, (bounds[2] + bounds[3]) / 2])
     start_modes = None
     if start is not None:
         start_modes = tuple(int(m) for m in mechanism.modes(*start))
@@ -143,9 +144,10 @@ def plot_map(wmap, mechanism, out, path=None, events=(), start=None, fmt=None, t
                 continue
             label = style.event_label(ev)
             ax.plot(*ev["xy"][:2], **style.kind_style(ev["kind"], ev.get("near", False)), zorder=6)
-            ax.annotate(
-                label, ev["xy"][:2], textcoords="offset points", xytext=(6, 5), fontsize=7, zorder=7
-            )
+            if not any(m["label"] == label and m["panel"] == k
+                       and np.linalg.norm(m["xy"] - ev["xy"][:2]) < 1e-2
+                       for m in result.events):  # fmt: skip
+                style.chain_note(ax, ev, ev["xy"][:2], centre)
             result.events.append(
                 {
                     "kind": ev["kind"],
@@ -163,7 +165,7 @@ def plot_map(wmap, mechanism, out, path=None, events=(), start=None, fmt=None, t
         ax.set_xlabel("x (m)")
     for ax in axes[:, 0]:
         ax.set_ylabel("y (m)")
-    _legend(fig, axes.flat[0], path is not None)
+    _legend(fig, axes.flat[0], path is not None, events)
     text = title or style.title(mechanism, path, "singularity map")
     if len(wmap.fixed):
         text += "\nplatform orientation fixed at " + ", ".join(f"{v:.4g}" for v in wmap.fixed)
@@ -178,13 +180,15 @@ def plot_map(wmap, mechanism, out, path=None, events=(), start=None, fmt=None, t
     return result
 
 
-def _legend(fig, ax, with_path: bool) -> None:
+def _legend(fig, ax, with_path: bool, events=()) -> None:
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
 
     handles = [
         Patch(color=style.OKABE_ITO["sky"], alpha=0.35, label="reachable"),
-        Line2D([], [], color=style.KIND_STYLE["S1"][0], lw=2.0, label="det J_theta = 0 (S1/S3/S4)"),
+        Line2D(
+            [], [], color=style.KIND_STYLE["S1"][0], lw=2.0, label=r"$\det J_\theta = 0$ (S1/S3/S4)"
+        ),  # fmt: skip
         Line2D(
             [],
             [],
@@ -192,11 +196,12 @@ def _legend(fig, ax, with_path: bool) -> None:
             lw=1.6,
             marker=".",
             markersize=3,
-            label="det D_p phi = 0, dotted where it only touches 0 (S2 if the path is normal"
-            " to the rods)",
+            label=r"$\det D_p\phi = 0$, dotted where it only touches 0 (S2 if the path is"
+            " normal to the rods)",
         ),
         Line2D([], [], color=style.GREY, ls="--", lw=0.8, label="reach of one chain"),
     ]
     if with_path:
         handles.append(Line2D([], [], color=style.PATH_COLOR, lw=1.0, label="path"))
+    handles += style.kind_markers(events)
     fig.legend(handles=handles, loc="lower center", ncol=3, fontsize=7, frameon=False)
