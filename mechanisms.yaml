@@ -13,8 +13,8 @@ five_bar_paper:
     - {base: [-1.0, 0.0], arm: 1.0, rod: 1.12}   # chain 2 at (-a_2, 0)
 
 # HEXA-type 6-RUS (paper section 6.2). The paper's dimensions are in its references [8],
-# [9], which we do not have; this is the HEXA-type geometry of DESIGN section 4 (a
-# published 6-RUS layout), NOT the paper's robot:
+# [9], which we do not have; this is a HEXA-type geometry (a published 6-RUS layout,
+# see docs/mechanisms.md), NOT the paper's robot:
 #   base joints at radius 0.364 m, pair centres at 90, 210, 330 deg, joints at centre
 #   +-8 deg; each actuator axis horizontal and tangent to the base circle at its joint
 #   (counter-clockwise), the arm swinging in the vertical plane through the radius;
@@ -29,8 +29,8 @@ five_bar_paper:
 hexa_paper:
   type: spatial_rotary_rod
   platform: spatial_pose
-  description: HEXA-type 6-RUS (DESIGN section 4 geometry, not the paper's own dimensions)
-  source: DESIGN section 4 HEXA-type layout, used for the paper's section 6.2 example
+  description: HEXA-type 6-RUS (a published layout, not the paper's own dimensions)
+  source: HEXA-type 6-RUS layout (docs/mechanisms.md), used for the paper's section 6.2 example
   legs:
     - {base: {r: 0.364, angle: 322deg}, axis: {r: 1, angle: 52deg}, zero: {r: 1, angle: 322deg}, arm: 0.24, rod: 0.56, attach: {r: 0.073, angle: 308deg}}
     - {base: {r: 0.364, angle: 338deg}, axis: {r: 1, angle: 68deg}, zero: {r: 1, angle: 338deg}, arm: 0.24, rod: 0.56, attach: {r: 0.073, angle: 352deg}}

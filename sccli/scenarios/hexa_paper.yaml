@@ -1,6 +1,6 @@
 # yaml-language-server: $schema=../spec/scenario.schema.json
-# The paper's HEXA simulation (section 6.2) on the HEXA-type geometry of DESIGN
-# section 4 (mechanisms.yaml: hexa_paper; not the paper's own dimensions).
+# The paper's HEXA simulation (section 6.2) on a HEXA-type geometry (mechanisms.yaml:
+# hexa_paper, described in docs/mechanisms.md; not the paper's own dimensions).
 # Start: platform origin at z = -0.704 m on the vertical axis, yaw +0.128 rad (rotation
 # vector (0, 0, 0.128)); straight path parallel to the x axis at constant orientation.
 # Working modes: all +1 (every arm "outside" its rod, as seen along its actuator axis:
