@@ -127,6 +127,11 @@ class Tracking(_Wrapped):
             "max_sdot": float(np.abs(result.qdot[:, 0]).max()),
             "closest_return_to_start": result.closest_return().to_dict(),
         }
+        passages = result.extra.get("branch_passages", [])
+        if passages:  # only runs with run.branch continue/switch that passed a Type B point
+            from sccli.branches.passage import passage_summary
+
+            summary["branch_passages"] = [passage_summary(result, p) for p in passages]
         if result.stall is not None:
             summary["stall"] = result.stall.to_dict()
         return plain(summary)

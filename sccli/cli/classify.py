@@ -30,7 +30,7 @@ from sccli.cli.common import (
     verbose_option,
     wrote,
 )
-from sccli.spec import load_scenario
+from sccli.spec import SpecError, load_scenario
 
 _CLI = "command line"
 
@@ -84,6 +84,20 @@ def classify(
     verbose: Annotated[
         bool, verbose_option("Also print each event's test and its scale-free measures.")
     ] = False,
+    branches: Annotated[
+        bool,
+        typer.Option(
+            "--branches",
+            help="Continue past every Type B point (S3/S4) along every branch and report the "
+            "branch graph (JSON schema sccli.classify/2 with a branches section).",
+        ),
+    ] = False,
+    max_points: Annotated[
+        int,
+        typer.Option(
+            "--max-branch-points", help="With --branches: at most this many Type B points [8]."
+        ),
+    ] = 8,
     plot: PlotOption = False,
     plot_format: PlotFormatOption = "png",
     sets: SetOption = None,
@@ -106,11 +120,20 @@ def classify(
         sc_ = load_scenario(scenario, sets or [])
         settings = classify_settings(sc_, _CLI, "--", direction=direction, tol=tol,
                                      near_tol=near_tol, max_arc=max_arc)  # fmt: skip
+        if max_points < 1:
+            raise SpecError(f"--max-branch-points: expected a positive integer, got {max_points}")
         folder = Path(out_dir) if out_dir is not None else default_folder(sc_.name)
         if out_dir is not None or plot:
             output_dir(folder)
     found = run_classify(sc_, settings)
     result, data = found.result, found.to_dict()
+    graph = None
+    if branches:
+        from sccli.branches.graph import branch_graph
+        from sccli.report.branches import add_to_document
+
+        graph = branch_graph(sc_.mechanism, sc_.path, result, settings, max_points)
+        data = add_to_document(data, graph)
     written = []
     if out_dir is not None:
         files = {folder / "events.csv": report.events_csv(result),
@@ -120,7 +143,7 @@ def classify(
     if plot:
         from sccli.report.figures_classify import plot_classify
 
-        figures = plot_classify(sc_.mechanism, sc_.path, result, folder, plot_format)
+        figures = plot_classify(sc_.mechanism, sc_.path, result, folder, plot_format, graph)
         written += [f.path for f in figures.values()]
     summary = report.summary_line(result)
     if quiet:
@@ -138,8 +161,16 @@ def classify(
                 values = ", ".join(f"{k} {v:.3g}" for k, v in e.measures.items())
                 out.print(f"{i:>3}. {e.label} found by {e.test}; measures {values}", markup=False)
         out.print(summary, markup=False)
+        if graph is not None:
+            from sccli.report.branches import render_edges, render_points
+
+            out.print(render_points(graph, out.width))
+            out.print(render_edges(graph, out.width))
+            out.print(f"Branch graph {graph.status}: {graph.message}", markup=False)
     if written and not quiet:
         wrote(written)
+    if graph is not None and graph.status == "failed":
+        fail(EXIT_COMPUTE, f"the branch graph could not be completed: {graph.message}")
     if not result.success:
         fail(EXIT_COMPUTE, f"the trace could not be completed: {result.message}")
     hits = [e for e in result.events if matches(e, wanted)]

@@ -86,6 +86,14 @@ def map_command(
         bool,
         typer.Option("--events/--no-events", help="With --scenario, classify it and mark events."),
     ] = True,
+    branches: Annotated[
+        bool,
+        typer.Option(
+            "--branches",
+            help="With --scenario: continue past its Type B points (as classify --branches) and"
+            " draw each branch in the panel of its working modes.",
+        ),
+    ] = False,
     resolution: Annotated[
         int, typer.Option("--resolution", "-r", min=20, max=2000, help="Grid nodes along x.")
     ] = 300,
@@ -109,7 +117,7 @@ def map_command(
         if not named:  # scp map SCENARIO: the mechanism is the scenario's
             scenario = mechanism
         mech, label, source = _mechanism(mechanism) if named else (None, mechanism, None)
-        path, start, marks = None, None, []
+        path, start, marks, pieces = None, None, [], []
         for a in path_fields or []:
             key, sep, _ = a.partition("=")
             if not sep or not all(k.strip() for k in key.split(".")):
@@ -127,6 +135,8 @@ def map_command(
         elif path_fields:
             with _path_option(path_fields, ""):
                 path = build_path(_path_doc(path_fields), mech)
+        elif branches:
+            raise SpecError("--branches draws a scenario's branches; give --scenario too")
         elif sets:
             raise SpecError(
                 f"--set changes a scenario; {mechanism} is a mechanism: give a scenario"
@@ -142,15 +152,16 @@ def map_command(
         fixed = _fixed(mech, orientation, start)
         out_file = _out_file(out_file, fmt, sc_.name if scenario else Path(label).stem)
         output_file(out_file)
-        if scenario and events:
-            marks = _events(sc_)
+        if scenario and (events or branches):
+            marks, pieces = _events(sc_, branches)
+            marks = marks if events else []
         with LazyProgress(f"mapping {label} on a {resolution}-node grid") as progress:
             began = time.perf_counter()
             wmap = workspace.workspace_map(mech, resolution=resolution, fixed=fixed)
             gridded = time.perf_counter()
             progress.stage(f"drawing {out_file}")
             fig = plot_map(wmap, mech, out_file, path=path, events=marks, start=start,
-                           fmt=fmt or None)  # fmt: skip
+                           fmt=fmt or None, branches=pieces)  # fmt: skip
             drawn = time.perf_counter()
     if not quiet:
         err.print(
@@ -162,12 +173,23 @@ def map_command(
         err.print(f"grid {gridded - began:.2f} s, drawing {drawn - gridded:.2f} s")
 
 
-def _events(sc_) -> list[dict]:
-    """The scenario's events (as `scp classify` finds them) as map markers."""
+def _events(sc_, branches: bool = False) -> tuple[list[dict], list[dict]]:
+    """The scenario's events (as `scp classify` finds them) as map markers and, with
+    ``branches``, the branch graph's edges as pieces per working-mode combination."""
     from sccli.api import classify
     from sccli.report.figures_classify import events_for_map
 
-    return events_for_map(sc_.mechanism, sc_.path, classify(sc_).result)
+    found = classify(sc_)
+    marks = events_for_map(sc_.mechanism, sc_.path, found.result)
+    if not branches:
+        return marks, []
+    from sccli.branches.graph import branch_graph
+    from sccli.report.figures_branches import map_pieces
+
+    graph = branch_graph(sc_.mechanism, sc_.path, found.result, found.result.settings)
+    for e in graph.edges:
+        marks += events_for_map(sc_.mechanism, sc_.path, e)
+    return marks, map_pieces(sc_.mechanism, sc_.path, graph)
 
 
 def _fixed(mech, orientation: str, start) -> list[float]:

@@ -93,6 +93,18 @@ def plot_joint_curves(mechanism, path, run, out, fmt=None, title=None) -> Figure
             style.chain_note(ax, ev, xy, deg.mean(axis=0))
             marked.append({"kind": ev["kind"], "label": label, "t": ev["t"], "xy": xy,
                            "space": name})  # fmt: skip
+        for p in run.extra.get("branch_passages", []):  # the choice at a Type B point
+            k = int(np.searchsorted(t, p.t))
+            ax.annotate(
+                f"{p.choice}",
+                np.degrees(series[k]),
+                xytext=(6, -10),
+                textcoords="offset points",
+                fontsize=7,
+                arrowprops={"arrowstyle": "-"},
+            )
+            marked.append({"kind": "passage", "label": p.choice, "t": p.t, "space": name,
+                           "xy": np.degrees(series[k])})  # fmt: skip
         ax.set_xlabel(f"${sym}_1$ (deg)")
         ax.set_ylabel(f"${sym}_2$ (deg)")
         ax.set_title(f"{name}-joint space")
@@ -208,6 +220,25 @@ def _kind_lines(events) -> list:
     return list(handles.values())
 
 
+def _mark_passages(axes, run, label_axis=0) -> list:
+    """A dash-dot line per branch passage (``run.branch``) on every axes, labelled with the
+    choice and the working modes before and after; returns the markers."""
+    marked = []
+    for p in run.extra.get("branch_passages", []):
+        modes = " ".join(
+            f"{int(a):+d}>{int(b):+d}" for a, b in zip(p.modes_before, p.modes_after, strict=True)
+        )
+        text = f"{p.choice}: modes {modes}"
+        for ax in axes:
+            ax.axvline(p.t, color=style.OKABE_ITO["black"], ls="-.", lw=1.0)
+        note = axes[label_axis].annotate(text, (p.t, 0.03), xycoords=("data", "axes fraction"),
+                                         xytext=(-3, 0), textcoords="offset points", ha="right",
+                                         fontsize=7)  # fmt: skip
+        note.set_in_layout(False)
+        marked.append({"kind": "passage", "label": text, "t": p.t})
+    return marked
+
+
 def plot_errors(mechanism, path, run, out, fmt=None, title=None) -> Figure:
     """Fig. 5: ``|eta_i(t)|`` per chain on a log scale, events marked."""
     t, eta = np.asarray(run.t), np.abs(np.asarray(run.eta))
@@ -220,7 +251,7 @@ def plot_errors(mechanism, path, run, out, fmt=None, title=None) -> Figure:
     if positive.size:
         ax.set_ylim(max(positive.min() * 0.5, 1e-18), positive.max() * 3)
     events = event_dicts(run.events)
-    marked = _mark_times([ax], events)
+    marked = _mark_times([ax], events) + _mark_passages([ax], run)
     ax.set_xlabel("$t$ (s)")
     unit = style.eta_unit(mechanism)
     ax.set_ylabel(r"$|\eta_i|$" + (f" ({unit})" if unit else ""))
@@ -256,7 +287,7 @@ def plot_histories(mechanism, path, run, out, fmt=None, title=None) -> Figure:
         ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7)
     axes[1].axhline(0.0, color=style.GREY, lw=0.8)
     events = event_dicts(run.events)
-    marked = _mark_times(axes, events)
+    marked = _mark_times(axes, events) + _mark_passages(axes, run, 2)
     axes[0].legend(handles=_kind_lines(events), loc="upper left", bbox_to_anchor=(1.01, 1.0),
                    fontsize=7)  # fmt: skip
     axes[-1].set_xlabel("$t$ (s)")

@@ -84,6 +84,14 @@ def track_sheets(summary: dict, verbose: bool = False) -> tuple[Sheet, Sheet]:
         head.add("closest return to start", back["reason"])
     else:
         head.add("closest return to start", f"t = {back['t']:.4g} s, |dq| = {back['distance']:.3g}")
+    for p in summary.get("branch_passages", []):
+        head.add(
+            f"branch passage at t = {p['t']:.4g} s",
+            f"{p['kind']} {p['choice']}: branch {p['taken']['branch']} ({p['taken']['sign']:+d}),"
+            f" modes {p['modes_before']} -> {p['modes_after']}, step {p['step']:.3g},"
+            f" max |eta| through {p['max_eta_through']:.3g}"
+            + (f"; {p['note']}" if p["note"] else ""),
+        )
     return head, passages_sheet(summary["events"], verbose)  # fmt: skip
 
 
@@ -142,6 +150,10 @@ def compare_sheet(data: dict) -> Sheet:
         f" |eta| > {lim['path_tol']:g}; DLS damping {lim['damping']:g}"
         f" below {lim['damping_region']:g}"
     )
+    for row in data["methods"]:
+        for p in row.get("branch_passages", []):
+            caption += (f"; {row['method']} at t = {p['t']:.4g} s: {p['kind']} {p['choice']},"
+                        f" modes {p['modes_before']} -> {p['modes_after']}")  # fmt: skip
     first = data["first_singular_s"]
     passed = "passed S1" if first is None else f"passed S1 (s = {first:.4g})"
     sheet = Sheet(f"{data['scenario']}: SC against resolved rate and DLS", [

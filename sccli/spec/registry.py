@@ -84,6 +84,9 @@ BLOCKS: dict[str, tuple[Spec, ...]] = {
              default=1e-10),
         Spec("atol", "positive", "Absolute tolerance of the adaptive integrator",
              default=1e-12),
+        Spec("branch", "branch", "At a Type B point: stall, continue or switch, or a list with"
+             " one choice per encounter, e.g. [switch, continue]", default="stall",
+             values=("stall", "continue", "switch")),
     ),
     "run.b": (
         Spec("profile", "choice", "constant, or quintic start and stop ramps",

@@ -80,6 +80,9 @@ def fragment(spec: Spec) -> dict:
     elif kind.startswith("legs:"):
         body = {"type": "array", "items": {"$ref": f"#/definitions/leg.{kind[5:]}"},
                 "minItems": 1}  # fmt: skip
+    elif kind == "branch":
+        choice = {"enum": list(spec.values)}
+        body = {"anyOf": [choice, {"type": "array", "items": choice, "minItems": 1}]}
     elif kind == "choice":
         body = {"enum": list(spec.values)} if len(spec.values) > 1 else {"const": spec.values[0]}
     elif kind == "mechanism":
