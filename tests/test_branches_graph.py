@@ -142,7 +142,7 @@ def test_figures_and_map_draw_the_branches(tmp_path):
                                    "examples/five_bar_s4_branches.yaml", "--branches", "-r", "60",
                                    "-o", str(tmp_path / "m.png")])  # fmt: skip
     assert res.exit_code == 0, res.output
-    res = CliRunner().invoke(app, ["map", "five_bar_paper", "--branches", "-o",
+    res = CliRunner().invoke(app, ["map", "rrr3_symmetric", "--branches", "-o",
                                    str(tmp_path / "n.png")])  # fmt: skip
     assert res.exit_code == 2 and "--scenario" in res.output
 

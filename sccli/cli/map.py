@@ -136,7 +136,10 @@ def map_command(
             with _path_option(path_fields, ""):
                 path = build_path(_path_doc(path_fields), mech)
         elif branches:
-            raise SpecError("--branches draws a scenario's branches; give --scenario too")
+            raise SpecError(
+                f"--branches draws a scenario's branches; {mechanism} is a mechanism: give a"
+                " scenario (scp map SCENARIO --branches) or --scenario"
+            )
         elif sets:
             raise SpecError(
                 f"--set changes a scenario; {mechanism} is a mechanism: give a scenario"
