@@ -201,7 +201,7 @@ def animate(
 def _frame(ax, mechanism, pose, theta, trace, limits, hot):
     dim = len(limits)
     ax.plot(*[trace[:, k] for k in range(dim)], "-", color=style.PATH_COLOR, lw=0.9, alpha=0.7)
-    draw_mechanism(ax, mechanism, pose, theta, highlight=hot, labels=dim == 2)
+    draw_mechanism(ax, mechanism, pose, theta, highlight=hot, labels=True)
     style.workspace_axes(ax, limits)
 
 

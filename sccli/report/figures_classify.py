@@ -57,7 +57,7 @@ def plot_classify_path(mechanism, path, result, out, fmt=None, title=None, resol
     if len(visited):
         ax.plot(*visited.T, "-", color=style.PATH_COLOR, lw=2.2, label="visited by the curve")
     q0 = np.asarray(result.q_start)
-    draw_mechanism(ax, mechanism, path.gamma(q0[0]), q0[1:], labels=dim == 2)
+    draw_mechanism(ax, mechanism, path.gamma(q0[0]), q0[1:], labels=True)
     marked = []
     centre = visited.mean(axis=0) if len(visited) else np.zeros(dim)
     for ev in event_dicts(result.events):
