@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from sccli.spec import SpecError
 
 #: Tokens accepted by --fail-on: kinds, relations, and their near- variants.
-FAIL_TOKENS = ("S1", "S2", "S3", "S4", "A", "B")
+FAIL_TOKENS = ("S1", "S2", "S3", "S4", "P", "A", "B")
 #: Outcome statuses, best first.
 PASS, FAIL, ERROR = "pass", "fail", "error"
 
@@ -60,7 +60,7 @@ def fail_tokens(text: str) -> frozenset[str]:
         base = raw[5:].upper() if near else raw.upper()
         if base not in FAIL_TOKENS:
             raise SpecError(
-                f"--fail-on: unknown kind {raw!r}; expected S1, S2, S3, S4, A or B,"
+                f"--fail-on: unknown kind {raw!r}; expected S1, S2, S3, S4, P, A or B,"
                 " optionally as near-S2 etc."
             )
         tokens.add(f"near-{base}" if near else base)

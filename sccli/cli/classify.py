@@ -76,8 +76,9 @@ def classify(
         typer.Option(
             "--fail-on",
             metavar="KINDS",
-            help="Exit 1 if an event of these kinds is found, e.g. S3,S4 or B. Kinds S1-S4, "
-            "relations A/B; near-events count only when named, e.g. near-S2.",
+            help="Exit 1 if an event of these kinds is found, e.g. S3,S4 or B. Kinds S1-S4 and "
+            "P (platform singularity), relations A/B; near-events count only when named, "
+            "e.g. near-S2, near-P.",
         ),
     ] = "",
     quiet: Annotated[bool, quiet_option()] = False,

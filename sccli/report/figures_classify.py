@@ -114,6 +114,9 @@ def plot_classify_measures(mechanism, path, result, out, fmt=None, title=None):
                                                         "lw": 1.1}),
                (r"$\nu$-measure", np.asarray(c.nu, float), {"color": "#444444", "ls": ":",
                                                             "lw": 1.3})]  # fmt: skip
+    if c.p is not None:  # the platform measure, in the P colour
+        series.append((r"$p$-measure ($D_p\phi$)", np.asarray(c.p, float),
+                       {"color": style.KIND_STYLE["P"][0], "ls": "-.", "lw": 1.1}))  # fmt: skip
     lowest = 1.0
     for k, (label, values, kw) in enumerate(series):
         x, y = _with_events(arc, values, events, k, theta.shape[1])
@@ -148,7 +151,7 @@ def plot_classify_measures(mechanism, path, result, out, fmt=None, title=None):
 
 
 def _with_events(arc, values, events, k, n):
-    """Series ``k`` (chains ``0..n-1``, then ``s``, then ``nu``) with the events' located
+    """Series ``k`` (chains ``0..n-1``, then ``s``, ``nu``, ``p``) with the events' located
     values inserted, so each dip reaches the event it belongs to."""
     x, y = list(arc), list(values)
     for ev in events:
@@ -159,6 +162,8 @@ def _with_events(arc, values, events, k, n):
             value = m.get("s", ev["measure"])
         elif k == n + 1 and ev["kind"] in ("S3", "S4"):
             value = m.get("nu", ev["measure"])
+        elif k == n + 2 and ev["kind"] == "P":
+            value = m.get("p", ev["measure"])
         else:
             continue
         x.append(ev["arc"])

@@ -35,6 +35,7 @@ KIND_STYLE = {
     "S2": (OKABE_ITO["blue"], "s"),
     "S3": (OKABE_ITO["purple"], "D"),
     "S4": (OKABE_ITO["black"], "X"),
+    "P": (OKABE_ITO["sky"], "^"),
     "regular": (OKABE_ITO["green"], "."),
 }
 #: The colour of the path and of highlighted (singular) chains.
@@ -106,6 +107,10 @@ def kind_style(kind: str, near: bool = False) -> dict:
         "linestyle": "none",
         "markersize": 8,
     }
+
+
+#: Legend text of each kind's marker (hollow markers are the near-kinds).
+KIND_LEGEND = {"P": "P (platform singularity)"}
 
 
 def event_label(event) -> str:
@@ -238,9 +243,15 @@ def kind_markers(events) -> list:
     for ev in events:
         kind, near = _get(ev, "kind"), bool(_get(ev, "near", False))
         label = f"near-{kind}" if near else str(kind)
-        text = label if kind == "S2" else f"{label} (number beside it: chain)"
+        text = KIND_LEGEND.get(label, label)
+        if kind in CHAIN_KINDS:
+            text += " (number beside it: chain)"
         handles.setdefault(label, Line2D([], [], label=text, **kind_style(kind, near)))
     return list(handles.values())
+
+
+#: Kinds whose chains are written beside their markers (the chains that reconfigure).
+CHAIN_KINDS = ("S1", "S3", "S4")
 
 
 def chain_note(ax, event, xy, centre, size: float = 10.0) -> None:
@@ -248,7 +259,7 @@ def chain_note(ax, event, xy, centre, size: float = 10.0) -> None:
     ``centre`` (the middle of what is drawn), so the number sits off the curve."""
     import numpy as np
 
-    if _get(event, "kind") == "S2":
+    if _get(event, "kind") not in CHAIN_KINDS:
         return
     away = np.asarray(xy, float) - np.asarray(centre, float)
     away = size * away / (float(np.linalg.norm(away)) or 1.0)

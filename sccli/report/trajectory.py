@@ -112,8 +112,18 @@ def passages_sheet(events: list, notes: bool = False) -> Sheet:
     for e in events:
         cells = [e["t"], e["label"], e["s"], ", ".join(map(str, e["chains"])), e["sdot"],
                  max(abs(x) for x in e["thetadot"]), e["measure"]]  # fmt: skip
-        sheet.add(*cells, *([e["note"]] if notes else []))
+        sheet.add(*cells, *([passage_note(e)] if notes else []))
     return sheet
+
+
+def passage_note(e: dict) -> str:
+    """A passage's note: for a platform singularity (``P``) the twist the platform can make
+    with the motors locked, then the passage's own note."""
+    parts = [e.get("note", "")]
+    if "direction" in e:
+        twist = ", ".join(f"{x:.3g}" for x in e["direction"])
+        parts.insert(0, f"platform free along twist ({twist}), locked-motor torque unbounded")
+    return "; ".join(p for p in parts if p)
 
 
 def track_tables(summary: dict, width: int = 200, verbose: bool = False):
@@ -121,7 +131,12 @@ def track_tables(summary: dict, width: int = 200, verbose: bool = False):
     head, events = track_sheets(summary, verbose)
     if not summary["events"]:
         return head.render(width)
-    return Group(head.render(width), Text(""), events.render(width))
+    notes = Text()
+    if not verbose:  # (with verbose they are the table's last column)
+        for e in summary["events"]:
+            if passage_note(e):
+                notes.append(f"t = {e['t']:.6f} s, {e['label']}: {passage_note(e)}\n")
+    return Group(head.render(width), Text(""), events.render(width), notes)
 
 
 def track_line(summary: dict) -> str:
