@@ -288,9 +288,10 @@ def test_figures_mark_platform_singularities_with_a_legend_entry(tmp_path, paper
     marks = events_for_map(sc_.mechanism, sc_.path, r)
     drawn = plot_map(wmap, sc_.mechanism, tmp_path / "m.png", path=sc_.path, events=marks)
     assert len([e for e in drawn.events if e["kind"] == "P"]) == 2  # in their modes' panel
-    labels = [h.get_label() for h in style.kind_handles(["S1", "P", "S1"])]
-    assert labels == ["S1", "P (platform singularity)"]
-    assert style.kind_handles(["P"])[0].get_marker() == style.KIND_STYLE["P"][1]
+    kinds = [{"kind": k, "near": False, "chains": [1]} for k in ("S1", "P", "S1")]
+    labels = [h.get_label() for h in style.kind_markers(kinds)]
+    assert labels == ["S1 (number beside it: chain)", "P (platform singularity)"]
+    assert style.kind_markers(kinds[1:2])[0].get_marker() == style.KIND_STYLE["P"][1]
 
 
 def test_3rpr_platform_singularity_where_the_legs_are_concurrent():
