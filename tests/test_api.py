@@ -58,7 +58,7 @@ def test_classify_to_dict_is_the_cli_json(paper):
     assert api == cli_json("classify", "five_bar_paper", "--format", "json")
     # the same by name, and events carry the CLI's default direction and order
     assert sccli.classify("five_bar_paper").to_dict() == api
-    assert [e["label"] for e in api["events"]] == ["S1", "S1", "near-S2", "S1", "S1"]
+    assert [e["label"] for e in api["events"]] == ["S1", "S1", "P", "near-S2", "P", "S1", "S1"]
 
 
 def test_classify_options_as_on_the_command_line(paper):
@@ -145,7 +145,7 @@ def test_readme_python_api_example_runs():
     section = readme.split("## Python API", 1)[1].split("\n## ", 1)[0]
     example = section.split("```pycon\n", 1)[1].split("```", 1)[0]
     test = doctest.DocTestParser().get_doctest(example, {}, "README Python API", "README.md", 0)
-    assert len(test.examples) == 9
+    assert len(test.examples) == 10
     result = doctest.DocTestRunner(optionflags=doctest.ELLIPSIS).run(test)
     assert result.failed == 0
 

@@ -40,8 +40,8 @@ def test_fail_on_over_a_folder_one_line_each(tmp_path):
     result = check(tmp_path, "--fail-on", "S3,S4")
     assert result.exit_code == 1
     assert result.stdout.splitlines() == [
-        f"PASS  {tmp_path}/a_paper.yaml: 5 events: S1 x4, near-S2 x1; Type B: 0 (trace closed);"
-        " no S3,S4 event",
+        f"PASS  {tmp_path}/a_paper.yaml: 7 events: S1 x4, P x2, near-S2 x1; Type B: 0"
+        " (trace closed); no S3,S4 event",
         f"FAIL  {tmp_path}/sub/b_bifurcation.yaml: --fail-on S3,S4: found S4 at s = 0.733488",
     ]
     assert result.stderr == "1 of 2 scenario(s) passed\n"
@@ -65,7 +65,7 @@ def test_max_error_tracks_and_judges(tmp_path):
     result = check(good, loose, "--max-error", "1e-6")
     assert result.exit_code == 1
     first, second = result.stdout.splitlines()
-    assert first.startswith(f"PASS  {good}: 5 events: S1 x4, near-S2 x1; Type B: 0 (trace")
+    assert first.startswith(f"PASS  {good}: 7 events: S1 x4, P x2, near-S2 x1; Type B: 0 (trace")
     error = sccli.track(good).max_eta_after_transient  # transient: half the 4 s run
     assert first.endswith(f"; tracked 4 s: completed; max |eta| after 2 s = {error:.3g} <= 1e-06")
     error = sccli.track(loose).max_eta_after_transient
@@ -139,6 +139,6 @@ def test_verbose_gives_every_gate_reason():
     result = check("examples/five_bar_bifurcation.yaml", "--fail-on", "S4", "-v")
     assert result.exit_code == 1
     assert result.stdout == (
-        "FAIL  examples/five_bar_bifurcation.yaml: 2 events: S1 x1, S4 x1; Type B: 1 (trace"
+        "FAIL  examples/five_bar_bifurcation.yaml: 5 events: S1 x1, S4 x1, P x3; Type B: 1 (trace"
         " stalled); --fail-on S4: found S4 at s = 0.733488\n"
     )

@@ -79,7 +79,7 @@ def test_classify_preamble_and_table_keep_words_and_numbers(width):
             assert f"{x:.4f}" in words
     rows = [line.split() for line in text.splitlines() if line[:1].isdigit()]
     labels = [r[1] for r in rows if r[2] in "AB"]
-    assert labels == ["S1", "S1", "near-S2", "S1", "S1"]
+    assert labels == ["S1", "S1", "P", "near-S2", "P", "S1", "S1"]
     assert "yes" not in words  # no separate "near" column
     assert ("meaning" in words) == (width >= 120)
 
@@ -92,7 +92,7 @@ def test_track_and_compare_tables_fit(width, tmp_path):
     words = tokens(text)
     for e in summary["events"]:
         assert f"{e['t']:.6f}" in words and e["label"] in words and num(e["s"], 7) in words
-    assert [e["label"] for e in summary["events"]] == ["S1", "S1", "near-S2"]
+    assert [e["label"] for e in summary["events"]] == ["S1", "S1", "P", "near-S2"]
     text = invoke(width, "compare", "five_bar_paper", "--duration", "3", "--rate", "500")
     assert_fits(text, width)
     assert "SC" in tokens(text) and "resolved-rate" in tokens(text)

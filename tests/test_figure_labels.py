@@ -46,18 +46,19 @@ def test_track_figures(tmp_path, captured):
     hist = captured["histories"]
     assert hist["ylabels"] == ["$s$ (m)", "$d_{ii}$ (m$^2$/rad)", r"$\theta_i$ (rad)",
                                r"$\dot\theta_i$ (rad/s)"]  # fmt: skip
-    assert hist["legends"][0] == ["S1 (chain above the line)", "near-S2"]
+    assert hist["legends"][0] == ["S1 (chain above the line)", "P (platform singularity)",
+                                  "near-S2"]  # fmt: skip
     assert hist["legends"][1] == ["$d_{11}$", "$d_{22}$"]
     # the chain numbers sit above the top axes, outside the data
     above = [t for t in hist["texts"] if t[2] == ("data", "axes fraction")]
-    assert [t[0] for t in above] == ["2", "1", "S2", "2", "1"]
+    assert [t[0] for t in above] == ["2", "1", "P", "S2", "P", "2", "1"]
     assert all(t[1][1] == 1.0 for t in above)
     assert captured["errors"]["ylabels"] == [r"$|\eta_i|$ (m$^2$)"]
     assert captured["errors"]["legends"][0][:2] == [r"$|\eta_{1}|$", r"$|\eta_{2}|$"]
     frames = captured["frames"]["legends"][0]
     assert frames == ["path (visited part)", "start of the path",
                       "S1 (chain 2): t = 0.59, 7.36 s", "S1 (chain 1): t = 3.98, 10.74 s",
-                      "near-S2: t = 5.61 s"]  # fmt: skip
+                      "P (chain 1, 2): t = 4.87, 6.13 s", "near-S2: t = 5.61 s"]  # fmt: skip
     assert captured["joint_curves"]["xlabels"] == [r"$\theta_1$ (deg)", r"$\psi_1$ (deg)"]
 
 
@@ -67,13 +68,15 @@ def test_classify_figures(tmp_path, captured):
     plot_classify(sc_.mechanism, sc_.path, found.result, tmp_path)
     path = captured["classify_path"]
     assert path["legends"][0] == [r"$\det J_\theta = 0$", "path", "visited by the curve",
-                                  "S1 (number beside it: chain)", "near-S2"]  # fmt: skip
+                                  "S1 (number beside it: chain)", "P (platform singularity)",
+                                  "near-S2"]  # fmt: skip
     # four S1 events at two points of the closed curve: each point's chain written once
     assert sorted(t[0] for t in path["texts"] if t[0] in ("1", "2")) == ["1", "1", "2", "2"]
     measures = captured["classify_measures"]
-    assert measures["legends"][0][-4:] == ["tol = 1e-06 (singular below)",
+    assert measures["legends"][0][-5:] == ["tol = 1e-06 (singular below)",
                                            "near_tol = 0.1 (near below)",
-                                           "S1 (number beside it: chain)", "near-S2"]  # fmt: skip
+                                           "S1 (number beside it: chain)",
+                                           "P (platform singularity)", "near-S2"]  # fmt: skip
     assert all("\n" not in t for t in path["titles"] + measures["titles"])
 
 

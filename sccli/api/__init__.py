@@ -8,9 +8,10 @@ default direction: the way ``scp track`` first moves).
 >>> import sccli
 >>> sc = sccli.load_scenario("five_bar_paper")
 >>> found = sccli.classify(sc)
->>> [(e.label, e.chains) for e in found.events]
-[('S1', (2,)), ('S1', (1,)), ('near-S2', (1, 2)), ('S1', (2,)), ('S1', (1,))]
->>> found.events[2].kind, found.events[2].near
+>>> [(e.label, e.chains) for e in found.events]  # doctest: +NORMALIZE_WHITESPACE
+[('S1', (2,)), ('S1', (1,)), ('P', (1, 2)), ('near-S2', (1, 2)), ('P', (1, 2)),
+ ('S1', (2,)), ('S1', (1,))]
+>>> found.events[3].kind, found.events[3].near
 ('S2', True)
 >>> found.to_dict()["schema"], found.status
 ('sccli.classify/1', 'closed')

@@ -191,7 +191,7 @@ def _mark_times(axes, events, label_axis=0) -> list:
         for ax in axes:
             ax.axvline(ev["t"], color=color, ls=ls, lw=1.0)
         label = style.event_label(ev)
-        chains = ",".join(map(str, ev["chains"])) if ev["kind"] != "S2" else "S2"
+        chains = ",".join(map(str, ev["chains"])) if ev["kind"] in style.CHAIN_KINDS else ev["kind"]
         if clusters and ev["t"] - clusters[-1][0] < 0.01 * span:
             clusters[-1][1].append(chains)
         else:
@@ -214,7 +214,9 @@ def _kind_lines(events) -> list:
         label = f"near-{ev['kind']}" if ev["near"] else ev["kind"]
         if label not in handles:
             color = style.KIND_STYLE.get(ev["kind"], style.KIND_STYLE["S4"])[0]
-            text = label if ev["kind"] == "S2" else f"{label} (chain above the line)"
+            text = style.KIND_LEGEND.get(label, label)
+            if ev["kind"] in style.CHAIN_KINDS:
+                text += " (chain above the line)"
             handles[label] = Line2D([], [], color=color, ls=":" if ev["near"] else "--",
                                     lw=1.0, label=text)  # fmt: skip
     return list(handles.values())
