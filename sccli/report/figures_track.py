@@ -182,7 +182,7 @@ def _group_handles(marked) -> list:
 def _mark_times(axes, events, label_axis=0) -> list:
     """A vertical line per event on every axes, and above the top axes (outside the data)
     the chains of each cluster of events closer than 1 % of the time axis (e.g. an S1 and
-    the near-S3 next to it); the legend (:func:`style.event_handles`) names the kinds."""
+    the near-S3 next to it); the legend (:func:`_kind_lines`) names the kinds."""
     marked, clusters = [], []
     span = max((ax.dataLim.x1 - ax.dataLim.x0 for ax in axes), default=1.0) or 1.0
     for ev in sorted(events, key=lambda e: e["t"]):

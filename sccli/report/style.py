@@ -212,28 +212,6 @@ def title(mechanism, path=None, what: str = "", width: int = 72) -> str:
     return text
 
 
-def event_handles(events, line: bool = False) -> list:
-    """Legend handles, one per distinct event label (``S1 (chain 2)``, ``near-S2``, ...) in
-    order: the kind's marker (hollow for near-events), or with ``line`` the dashed (dotted
-    for near-events) line that marks it on a time axis."""
-    from matplotlib.lines import Line2D
-
-    handles, seen = [], set()
-    for ev in events:
-        label = event_label(ev)
-        if label in seen:
-            continue
-        seen.add(label)
-        kind, near = _get(ev, "kind"), bool(_get(ev, "near", False))
-        if line:
-            color = KIND_STYLE.get(kind, KIND_STYLE["S4"])[0]
-            handles.append(Line2D([], [], color=color, ls=":" if near else "--", lw=1.0,
-                                  label=label))  # fmt: skip
-        else:
-            handles.append(Line2D([], [], label=label, **kind_style(kind, near)))
-    return handles
-
-
 def kind_markers(events) -> list:
     """Legend handles of event markers: one per kind and nearness, in order (a number beside
     a marker names its chain; see :func:`chain_note`)."""
