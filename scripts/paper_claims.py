@@ -86,7 +86,7 @@ def five_bar_rows(ex: Example) -> list[tuple[str, str, str]]:
     cl = ex.classify
     norm = tr.eta_norm
     rows = [
-        ("Start theta_i = -pi/2, p_init = (0, -1.5) m: off the manifold (DESIGN: eta_i = -0.0022)",
+        ("Start theta_i = -pi/2, p_init = (0, -1.5) m: off the manifold (eq. 11: eta_i = -0.0022)",
          f"eta(q0) = ({eta0[0]:.5f}, {eta0[1]:.5f}) m^2", "agrees"),
         ("b = 1 for 14 s gives one full-cycle motion around the closed curve (sec. 6.1)",
          f"classify: the curve is {'closed' if cl.closed else 'not closed'} ({cl.status}); "
@@ -103,7 +103,7 @@ def five_bar_rows(ex: Example) -> list[tuple[str, str, str]]:
          f"{', '.join(f'{e.label} x{n}' for e, n in _count(cl.events))}"
          + (f"; the S2 passage is near, not exact: s-measure {s2[0]['measure']:.2g} "
             f"(tol {cl.settings.tol:g})" if s2 and s2[0]["near"] else ""),
-         "agrees for S1; S2 is met as near-S2 (DESIGN: 'comes near the S2 configuration')"),
+         "agrees for S1; S2 is met as near-S2 (the line passes beside the rods-aligned pose)"),
     ]  # fmt: skip
     for e in s1:
         c = e["chains"][0]
@@ -184,7 +184,7 @@ def hexa_rows(ex: Example) -> list[tuple[str, str, str]]:
     first = evs[0] if evs else None
     rows = [
         ("Geometry: from references [8], [9] (not in the paper)",
-         "HEXA-type 6-RUS of DESIGN section 4 (not the paper's dimensions)", "substitute"),
+         "HEXA-type 6-RUS of docs/mechanisms.md (not the paper's dimensions)", "substitute"),
         ("Start -0.704 m on the vertical axis, yaw +0.128 rad, line parallel to x, 10 s, "
          "b = 3e6 with quintic ramps over the first and last 2 s",
          f"as given; run {tr.t[-1]:.1f} s, status {tr.status}", "same settings"),

@@ -157,7 +157,7 @@ def report(five, hexa, five_figs, hexa_figs, extra) -> str:
         "## HEXA (section 6.2)",
         "",
         f"Scenario `hexa_paper`: {hexa.path.describe()}; {hexa.run.duration:g} s at "
-        f"{hexa.run.rate:g} Hz. The geometry is the HEXA-type 6-RUS of DESIGN section 4, not "
+        f"{hexa.run.rate:g} Hz. The geometry is the HEXA-type 6-RUS of docs/mechanisms.md, not "
         "the paper's (its dimensions are in references we do not have).",
         "",
         *table(paper_claims.hexa_rows(hexa)),

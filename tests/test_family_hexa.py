@@ -12,7 +12,8 @@ from scipy.spatial.transform import Rotation
 from sccli.core import sc
 from sccli.spec import load_scenario
 
-# DESIGN section 4, typed in here; chain numbering as documented in mechanisms.yaml.
+# The HEXA-type geometry of docs/mechanisms.md, typed in here; chain numbering as in
+# mechanisms.yaml.
 BASE_R, PLAT_R, ARM, ROD = 0.364, 0.073, 0.24, 0.56
 BASE_DEG = [322, 338, 82, 98, 202, 218]
 PLAT_DEG = [308, 352, 68, 112, 188, 232]

@@ -1,4 +1,4 @@
-"""The paper's HEXA run (section 6.2) on the DESIGN section 4 geometry: classify and track."""
+"""The paper's HEXA run (section 6.2) on the HEXA-type geometry of docs/mechanisms.md."""
 
 from __future__ import annotations
 

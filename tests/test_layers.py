@@ -1,5 +1,5 @@
-"""The layering of DESIGN section 5: math modules never import the CLI, reports or specs,
-and importing the command line loads none of the heavy libraries."""
+"""The layering of the package (see sccli/__init__.py): math modules never import the CLI,
+reports or specs, and importing the command line loads none of the heavy libraries."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Point classification (DESIGN section 2) on constructed five-bar configurations."""
+"""Point classification (paper section 3) on constructed five-bar configurations."""
 
 from __future__ import annotations
 

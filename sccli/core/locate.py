@@ -1,4 +1,4 @@
-"""Locate and classify singular points along a 1-D parametrisation (DESIGN section 2).
+"""Locate and classify singular points along a 1-D parametrisation (paper section 3).
 
 The shared core of :mod:`sccli.curve.events` (``classify``: a piece of the traced curve) and
 :mod:`sccli.motion.passages` (``track``: a Hermite-interpolated time interval). A parametrisation is

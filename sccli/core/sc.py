@@ -288,7 +288,7 @@ def platform_direction(lin: Linearization) -> PlatformDirection:
 
 @dataclass(frozen=True)
 class PointClass:
-    """Classification of one point of the path-induced curve (DESIGN section 2).
+    """Classification of one point of the path-induced curve (paper section 3).
 
     Attributes
     ----------

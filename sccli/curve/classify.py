@@ -122,7 +122,7 @@ class ClassifyResult:
         return {k: sum(e.kind == k and e.near == near for e in self.events) for k in KINDS}
 
     def to_dict(self, scenario: str = "", mechanism: str = "", path: str = "") -> dict:
-        """The ``sccli.classify/1`` document (DESIGN section 6)."""
+        """The ``sccli.classify/1`` document (docs/outputs.md)."""
         rel = {r: sum(e.relation == r and not e.near for e in self.events) for r in "AB"}
         s = self.settings
         return {

@@ -1,4 +1,4 @@
-"""Event detection and location along a traced curve (DESIGN section 2).
+"""Event detection and location along a traced curve (paper section 3).
 
 Test functions, all evaluated on accepted samples of :mod:`sccli.curve.trace`:
 

@@ -1,4 +1,4 @@
-"""The methods a user would otherwise reach for, on the same path (DESIGN section 3).
+"""The methods a user would otherwise reach for, on the same path.
 
 Both command a time law ``s(t)`` (constant path speed ``v`` reached by a quintic ramp
 over ``ramp`` seconds) and feed back the error like eq. 19 does:

@@ -1,6 +1,6 @@
 """Singular points passed by a sampled trajectory ``q(t)``, located in time and classified.
 
-Test functions (the classifier's, DESIGN section 2), on the samples:
+Test functions (the classifier's, paper section 3), on the samples:
 
 * S1: a sign change of ``nu_0 = det J_theta`` while ``nu != 0``;
 * S2: a local minimum of the scale-free measure ``sc.measures(...).s`` below ``near_tol``;

@@ -1,6 +1,6 @@
 """Outputs of ``scp track`` and ``scp compare``: ``trajectory.csv``, ``summary.json``, tables.
 
-``trajectory.csv`` (DESIGN section 6): a header row, then one row per sample with the
+``trajectory.csv`` (docs/outputs.md): a header row, then one row per sample with the
 columns ``t, s, theta_1..theta_n, sdot, thetadot_1..thetadot_n, eta_1..eta_n,
 nu_0..nu_n, b``. ``summary.json`` has ``"schema": "sccli.track/1"``. Both are written
 atomically (temporary file and rename), the CSV first.
