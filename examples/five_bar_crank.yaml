@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../sccli/spec/scenario.schema.json
 # The paper's five-bar on a line at 122 deg through the paper's start. The line passes
 # 0.053 m from chain 2's base, inside the small circle |p - B_2| < m - l = 0.12 m that chain 2
 # cannot reach, so along the closed curve chain 2 goes from fully extended to fully folded

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../sccli/spec/scenario.schema.json
 # A line tangent to chain 1's folded circle |p - B_1| = m - l = 0.12 m at 60 deg below the
 # x axis: chain 1 is folded there with the path along its rod's normal, an S3 point
 # (bifurcation I, Type B). Two branches cross: along one chain 1 passes the folded pose (its

@@ -1,6 +1,6 @@
 """Singular points passed by a sampled trajectory ``q(t)``, located in time and classified.
 
-Test functions (the classifier's, DESIGN section 2), on the samples:
+Test functions (the classifier's, paper section 3), on the samples:
 
 * S1: a sign change of ``nu_0 = det J_theta`` while ``nu != 0``;
 * S2: a local minimum of the scale-free measure ``sc.measures(...).s`` below ``near_tol``;
@@ -51,6 +51,16 @@ class Passage:
     qdot: np.ndarray
     point: sc.PointClass
     note: str = ""
+
+    # the point's classification, at the top level as on a classify Event
+    kind = property(lambda self: self.point.kind, doc="``S1`` .. ``S4``.")
+    label = property(lambda self: self.point.label, doc="``S1``, ``near-S2`` ...")
+    relation = property(lambda self: self.point.relation, doc="``A`` or ``B``.")
+    near = property(lambda self: self.point.near, doc="A near-event.")
+    chains = property(lambda self: self.point.chains, doc="1-based chains involved.")
+    measure = property(lambda self: self.point.measure, doc="The deciding measure.")
+    s = property(lambda self: float(self.q[0]), doc="Path parameter at ``t``.")
+    theta = property(lambda self: self.q[1:], doc="Actuator coordinates at ``t``.")
 
     def to_dict(self) -> dict:
         p = self.point

@@ -35,16 +35,15 @@ import numpy as np
 from sccli.dynamics import model as lm
 from sccli.spec.fields import Field
 from sccli.spec.library import library_entry, library_path
+from sccli.spec.registry import defaults, keys
 
-_DYNAMICS = ("gravity", "platform", "actuators", "rods", "source")
-_BODY = ("mass", "centre", "inertia")
-_ACTUATORS = ("inertia", "mass", "centre", "rotor", "gear")
-_PAYLOAD = _BODY + ("wrench",)
-_WRENCH = ("s", "force", "moment")
+_DYNAMICS = keys("dynamics")
+_BODY = keys("body")
+_ACTUATORS = keys("dynamics.actuators")
+_PAYLOAD = keys("payload")
+_WRENCH = keys("wrench")
 #: Leg models with a lumped inertial model.
 MODELLED = ("planar_rotary_rod", "spatial_rotary_rod", "prismatic")
-#: Gear ratio when none is given.
-DEFAULT_GEAR = 1.0
 
 
 def mechanism_block(f: Field) -> Field | None:
@@ -79,8 +78,10 @@ def build_dynamics(block: Field | None, payload: Field | None, mechanism):
         mass=_per_chain(acts.get("mass", 0.0), n),
         centre=_per_chain(acts.get("centre", 0.0), n),
         rotor=_per_chain(acts.get("rotor", 0.0), n),
-        gear=_per_chain(acts.get("gear", DEFAULT_GEAR), n, positive=True),
-        rod_mass=_per_chain(block.get("rods", {}).mapping(("mass",)).get("mass", 0.0), n),
+        gear=_per_chain(acts.get("gear", defaults("dynamics.actuators")["gear"]), n, positive=True),
+        rod_mass=_per_chain(
+            block.get("rods", {}).mapping(keys("dynamics.rods")).get("mass", 0.0), n
+        ),
     )
     bodies = [_body(block.get("platform", {}), mechanism)]
     wrench = None
