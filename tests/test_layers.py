@@ -12,7 +12,7 @@ import pytest
 
 PACKAGE = Path(__file__).resolve().parent.parent / "sccli"
 UPPER = ("sccli.cli", "sccli.report", "sccli.spec")
-MATH_LAYERS = ("core", "mechanisms", "curve", "motion")
+MATH_LAYERS = ("core", "mechanisms", "curve", "motion", "batch", "kernels")
 MATH = sorted(
     p for layer in MATH_LAYERS for p in (PACKAGE / layer).glob("*.py") if p.name != "__init__.py"
 )

@@ -94,13 +94,19 @@ def scenario_file(name_or_path: str) -> Path:
 
 def load_scenario(name_or_path: str, overrides: list[str] = ()) -> Scenario:
     """Read, override (``--set``), validate and build a scenario."""
+    document, label, stem = read_scenario(name_or_path)
+    document = apply_overrides(document, list(overrides), library_entry)
+    return build_scenario(Field(document, "", label), default_name=stem)
+
+
+def read_scenario(name_or_path: str) -> tuple[dict, str, str]:
+    """The raw scenario document, the label errors name it by, and its default name."""
     path = scenario_file(name_or_path)
     document = read_yaml(path)
     label = str(path) if path.parent != SCENARIO_DIR else f"{path.stem} (built-in)"
     if not isinstance(document, dict):
         raise SpecError(f"{label}: expected a mapping of scenario fields at the top level")
-    document = apply_overrides(document, list(overrides), library_entry)
-    return build_scenario(Field(document, "", label), default_name=path.stem)
+    return document, label, path.stem
 
 
 def build_scenario(f: Field, default_name: str = "scenario") -> Scenario:
