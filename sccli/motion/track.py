@@ -21,6 +21,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from sccli.core import sc
+from sccli.kernels.integrate import compiled_rk4
 from sccli.motion.controller import sc_field, sc_rate
 from sccli.motion.integrate import INTEGRATORS
 from sccli.motion.kernels import point_kernel
@@ -117,18 +118,21 @@ def track(mechanism, path, q0, run, tol=sc.TOL, near_tol=sc.NEAR_TOL, progress=N
         Classification tolerances for the events (see :mod:`sccli.core.sc`).
     progress : callable(fraction) or None
     fast : bool
-        Use a float kernel from :data:`sccli.motion.kernels.KERNELS` when one fits.
+        Use the compiled RK4 of :mod:`sccli.kernels` where it covers the mechanism and wins,
+        else a float kernel from :data:`sccli.motion.kernels.KERNELS` when one fits.
 
     Returns
     -------
     TrackResult
     """
-    kernel = point_kernel(mechanism, path, fast)
-    f = sc_field(kernel, run.b, run.gain, run.normalize, mechanism.diagonal)
-    integrate = INTEGRATORS[run.integrator]
-    sol = integrate(
-        f, q0, run.duration, run.rate, _range_stop(path), progress, rtol=run.rtol, atol=run.atol
-    )
+    sol = compiled_rk4(mechanism, path, q0, run, _range_stop(path), progress) if fast else None
+    if sol is None:
+        kernel = point_kernel(mechanism, path, fast)
+        f = sc_field(kernel, run.b, run.gain, run.normalize, mechanism.diagonal)
+        integrate = INTEGRATORS[run.integrator]
+        sol = integrate(
+            f, q0, run.duration, run.rate, _range_stop(path), progress, rtol=run.rtol, atol=run.atol
+        )
     # "stopped" is the s_range stop: the path ends there, which ends the run normally
     status = {"completed": "completed", "stopped": "path_end"}.get(sol.status, "failed")
     t, q, message = sol.t, sol.q, sol.message

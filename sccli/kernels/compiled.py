@@ -1,0 +1,191 @@
+"""numba-compiled inner loops on the arrays of :mod:`sccli.kernels.model`.
+
+Each function repeats, operation for operation, a float kernel of :mod:`sccli.motion` (the
+SC field of :mod:`sccli.motion.controller` with the translating kernels of
+:mod:`sccli.motion.kernels`, the RK4 step of :mod:`sccli.motion.integrate`, the profiles of
+:mod:`sccli.motion.profiles`), so both give the same numbers up to the order of a few
+additions. Errors cannot be raised from inside the loop as Python does, so they come back as
+codes (:data:`OK`, :data:`DIVISION`, :data:`DOMAIN`, :data:`NONFINITE`, :data:`STOPPED`).
+
+Importing this module imports numba and compiles nothing; the functions compile on first
+call (``cache=True``: once per machine, then loaded from ``__pycache__``).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from sccli.kernels.model import ARM, HALF_ROD2, PRISMATIC
+
+OK, DIVISION, DOMAIN, NONFINITE, STOPPED = 0, 1, 2, 3, 4
+
+
+@njit(cache=True)
+def point(chains, u, s, theta, eta, js, d):
+    """``eta``, ``j_s`` and the diagonal of ``D_theta phi`` at ``(s, theta)`` (in place)."""
+    for i in range(chains.shape[0]):
+        c = chains[i]
+        th = theta[i]
+        if c[PRISMATIC] != 0.0:
+            rx, ry, rz = c[0] + s * u[0], c[1] + s * u[1], c[2] + s * u[2]
+            eta[i] = 0.5 * (rx * rx + ry * ry + rz * rz - th * th)
+            js[i] = rx * u[0] + ry * u[1] + rz * u[2]
+            d[i] = -th
+            continue
+        cs, sn = math.cos(th), math.sin(th)
+        ex, ey, ez = cs * c[3] + sn * c[6], cs * c[4] + sn * c[7], cs * c[5] + sn * c[8]
+        arm = c[ARM]
+        rx = c[0] + s * u[0] - arm * ex
+        ry = c[1] + s * u[1] - arm * ey
+        rz = c[2] + s * u[2] - arm * ez
+        eta[i] = 0.5 * (rx * rx + ry * ry + rz * rz) - c[HALF_ROD2]
+        js[i] = rx * u[0] + ry * u[1] + rz * u[2]
+        cx, cy, cz = ey * rz - ez * ry, ez * rx - ex * rz, ex * ry - ey * rx
+        d[i] = -arm * (c[9] * cx + c[10] * cy + c[11] * cz)
+
+
+@njit(cache=True)
+def rod(chains, u, s, theta, r):
+    """The rod vectors ``r_i`` (prismatic: the leg vectors), shape ``(n, 3)``, in place."""
+    for i in range(chains.shape[0]):
+        c = chains[i]
+        if c[PRISMATIC] != 0.0:
+            for k in range(3):
+                r[i, k] = c[k] + s * u[k]
+            continue
+        cs, sn = math.cos(theta[i]), math.sin(theta[i])
+        for k in range(3):
+            r[i, k] = c[k] + s * u[k] - c[ARM] * (cs * c[3 + k] + sn * c[6 + k])
+
+
+@njit(cache=True)
+def rate(eta, js, d, gain, b, normalize, work, out):
+    """Eq. 19 for diagonal ``J_theta``: ``qdot`` into ``out`` (``min_norm_diagonal``).
+
+    ``work``: scratch, shape ``(5, n + 1)``. Returns :data:`OK` or :data:`DIVISION` (``nu = 0``).
+    """
+    n = len(d)
+    pre, suf, nu, acc, v = work[0], work[1], work[2], work[3], work[4]
+    for i in range(n):
+        v[i] = gain[i] * eta[i]
+    pre[0] = 1.0
+    suf[n] = 1.0
+    for i in range(n):
+        pre[i + 1] = pre[i] * d[i]
+        suf[n - 1 - i] = suf[n - i] * d[n - 1 - i]
+    nu0 = pre[n]
+    nu[0] = nu0
+    nn = nu0 * nu0
+    x0 = 0.0
+    for i in range(n):
+        p = pre[i] * suf[i + 1]
+        nu_i = -js[i] * p
+        nu[i + 1] = nu_i
+        nn += nu_i * nu_i
+        a = p * p * v[i]
+        acc[i] = a
+        x0 += js[i] * a
+    for i in range(n - 1):
+        mid = 1.0
+        for k in range(i + 1, n):
+            q = pre[i] * mid * suf[k + 1]
+            cross = q * q * (js[k] * v[i] - js[i] * v[k])
+            acc[i] += js[k] * cross
+            acc[k] -= js[i] * cross
+            mid *= d[k]
+    if nn == 0.0:
+        return DIVISION
+    inv = 1.0 / nn
+    if normalize:
+        total = 0.0
+        for j in range(n + 1):
+            total += nu[j] * nu[j]
+        b = b / math.sqrt(total)
+    out[0] = b * nu[0] - x0 * inv
+    for i in range(n):
+        out[i + 1] = b * nu[i + 1] - d[i] * acc[i] * inv
+    return OK
+
+
+@njit(cache=True)
+def smoothstep5(x):
+    if x <= 0.0:
+        return 0.0
+    if x >= 1.0:
+        return 1.0
+    return x * x * x * (10.0 + x * (-15.0 + 6.0 * x))
+
+
+@njit(cache=True)
+def profile(p, t):
+    """``b(t)`` of a packed profile ``p = (kind, sign * value, up, down, duration)``:
+    kind 0 constant, 1 quintic (:mod:`sccli.motion.profiles`)."""
+    if p[0] == 0.0:
+        return p[1]
+    r = 1.0
+    up, down, duration = p[2], p[3], p[4]
+    if up > 0.0 and t < up:
+        r = smoothstep5(t / up)
+    if down > 0.0 and t > duration - down:
+        r = min(r, smoothstep5((duration - t) / down))
+    return p[1] * r
+
+
+@njit(cache=True)
+def field(chains, u, gain, prof, normalize, t, q, scratch, work, out):
+    """The SC field ``f(t, q)`` into ``out``; a code (:data:`DOMAIN` on a non-finite ``q``)."""
+    n = chains.shape[0]
+    for j in range(n + 1):
+        if not math.isfinite(q[j]):
+            return DOMAIN
+    eta, js, d = scratch[0], scratch[1], scratch[2]
+    point(chains, u, q[0], q[1:], eta, js, d)
+    return rate(eta[:n], js[:n], d[:n], gain, profile(prof, t), normalize, work, out)
+
+
+@njit(cache=True)
+def rk4(chains, u, gain, prof, normalize, lo, hi, h, k0, k1, out):
+    """RK4 steps ``k0 .. k1 - 1`` from ``out[k0]``, writing ``out[k + 1]``.
+
+    Returns ``(k, code)``: the step where it ended (``k1`` when all were taken) and why
+    (:data:`STOPPED`: ``s`` outside ``[lo, hi]`` at the start of step ``k``).
+    """
+    n1 = out.shape[1]
+    h2, h6 = 0.5 * h, h / 6.0
+    scratch = np.zeros((3, n1))
+    work = np.zeros((5, n1))
+    s1, s2, s3, s4 = np.zeros(n1), np.zeros(n1), np.zeros(n1), np.zeros(n1)
+    y = np.zeros(n1)
+    for k in range(k0, k1):
+        q = out[k]
+        t = k * h
+        code = field(chains, u, gain, prof, normalize, t, q, scratch, work, s1)
+        if code != OK:
+            return k, code
+        if not lo <= q[0] <= hi:
+            return k, STOPPED
+        for j in range(n1):
+            y[j] = q[j] + h2 * s1[j]
+        code = field(chains, u, gain, prof, normalize, t + h2, y, scratch, work, s2)
+        if code != OK:
+            return k, code
+        for j in range(n1):
+            y[j] = q[j] + h2 * s2[j]
+        code = field(chains, u, gain, prof, normalize, t + h2, y, scratch, work, s3)
+        if code != OK:
+            return k, code
+        for j in range(n1):
+            y[j] = q[j] + h * s3[j]
+        code = field(chains, u, gain, prof, normalize, t + h, y, scratch, work, s4)
+        if code != OK:
+            return k, code
+        total = 0.0
+        for j in range(n1):
+            out[k + 1, j] = q[j] + h6 * (s1[j] + 2.0 * (s2[j] + s3[j]) + s4[j])
+            total += out[k + 1, j]
+        if not math.isfinite(total):
+            return k, NONFINITE
+    return k1, OK

@@ -1,0 +1,42 @@
+"""When the compiled kernels pay for themselves (measured break-even, see the benchmarks)."""
+
+from __future__ import annotations
+
+import importlib.util
+import os
+from functools import cache
+from pathlib import Path
+
+#: Environment variable that forces the choice: ``numpy``, ``numba`` or ``auto``.
+ENV = "SCCLI_KERNELS"
+#: Seconds a process pays to import numba and load cached machine code (measured, warm).
+LOAD_COST = 0.5
+#: Seconds the first-ever compile of the track kernels costs (measured, cold cache).
+COMPILE_COST = 8.0
+
+
+@cache
+def available() -> bool:
+    """numba can be imported (without importing it)."""
+    return importlib.util.find_spec("numba") is not None
+
+
+def choice() -> str:
+    value = os.environ.get(ENV, "auto").strip().lower()
+    return value if value in ("numpy", "numba", "auto") else "auto"
+
+
+def cached() -> bool:
+    """The compiled functions are in numba's on-disk cache (no compile on first call)."""
+    folder = Path(__file__).resolve().parent / "__pycache__"
+    return any(folder.glob("compiled.*.nbi"))
+
+
+def use_compiled(numpy_seconds: float) -> bool:
+    """Use the compiled path for work the numpy path would do in ``numpy_seconds``."""
+    mode = choice()
+    if mode == "numpy" or not available():
+        return False
+    if mode == "numba":
+        return True
+    return numpy_seconds > (LOAD_COST if cached() else COMPILE_COST)
