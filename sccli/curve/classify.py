@@ -146,7 +146,9 @@ class ClassifyResult:
         }  # fmt: skip
 
 
-def classify(mechanism, path, q0, settings: Settings | None = None) -> ClassifyResult:
+def classify(
+    mechanism, path, q0, settings: Settings | None = None, compiled: bool | None = None
+) -> ClassifyResult:
     """Find, locate and classify every singularity along the curve through ``q0``.
 
     Parameters
@@ -156,6 +158,10 @@ def classify(mechanism, path, q0, settings: Settings | None = None) -> ClassifyR
     q0 : ndarray, shape (n+1,)
         Start ``(s, theta)``; it may lie off ``eta = 0`` (it is pulled on first).
     settings : Settings
+    compiled : bool or None
+        Run the tracer's inner loops on the compiled kernels of :mod:`sccli.kernels` where
+        they cover the mechanism; None: where they win (:func:`sccli.kernels.use_compiled`; a
+        single classify never pays for loading numba).
 
     Returns
     -------
@@ -166,7 +172,7 @@ def classify(mechanism, path, q0, settings: Settings | None = None) -> ClassifyR
     Paper eq. 5-9 (augmented coordinates, null space function), section 3 (S1-S4).
     """
     settings = settings or Settings()
-    curve = Curve(mechanism, path, q0)
+    curve = Curve(mechanism, path, q0, compiled=_kernels(mechanism, compiled))
     u0, note, ok = _pull_on(curve, np.asarray(q0, dtype=float))
     if not ok:
         q = curve.to_q(u0)
@@ -184,6 +190,23 @@ def classify(mechanism, path, q0, settings: Settings | None = None) -> ClassifyR
     events = merge(found, curve.length, settings.near_tol)
     return _result(backward + forward, events, [r[2] for r in runs], note, curve.to_q(u0),
                    settings)  # fmt: skip
+
+
+#: Seconds a numpy classify spends per chain (measured, five-bar and HEXA; for the policy).
+CLASSIFY_COST = 0.03
+
+
+def _kernels(mechanism, compiled: bool | None):
+    """The factory of the compiled tracer loops (:func:`sccli.kernels.trace.for_curve`) or None."""
+    from sccli.kernels import available, use_compiled
+
+    if compiled is None:
+        compiled = use_compiled(CLASSIFY_COST * mechanism.n)
+    if not (compiled and available()):
+        return None
+    from sccli.kernels.trace import for_curve
+
+    return for_curve
 
 
 def _at_start(curve: Curve, runs: list, st: Settings) -> list:

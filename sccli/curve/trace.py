@@ -80,8 +80,10 @@ class Sample:
 class Curve:
     """The path-induced curve of one mechanism and path, in scaled coordinates."""
 
-    def __init__(self, mechanism, path, q0):
+    def __init__(self, mechanism, path, q0, compiled=None):
         self.mechanism, self.path = mechanism, path
+        #: :class:`sccli.kernels.trace.CompiledCurve` serving the inner loops, or None (numpy)
+        self.compiled = None
         q0 = np.asarray(q0, dtype=float)
         speed = np.linalg.norm(path.tangent(q0[0]) * mechanism.twist_weights)
         self.scale = np.concatenate([[speed], np.asarray(mechanism.actuator_scale, float)])
@@ -90,6 +92,8 @@ class Curve:
         # |eta| below which a Newton iterate counts as on the curve: eta is quadratic in
         # lengths for rod legs, so the squared length scale times a small factor.
         self.eta_tol = 1e-13 * self.length**2
+        if compiled is not None:
+            self.compiled = compiled(self)
 
     def off(self, eta: np.ndarray) -> bool:
         """``eta`` too large for a point counted as on the curve."""
@@ -102,11 +106,15 @@ class Curve:
         return np.asarray(q, dtype=float) * self.scale
 
     def lin(self, u: np.ndarray) -> sc.Linearization:
+        if self.compiled is not None:
+            return self.compiled.lin(u)
         return sc.linearize(self.mechanism, self.path, self.to_q(u))
 
     def residual(self, u: np.ndarray):
         """``eta`` and ``J_u`` at ``u``, straight from ``Mechanism.linearize`` (the corrector's
         inner loop; :func:`sccli.core.sc.linearize` builds the same plus what measures need)."""
+        if self.compiled is not None:
+            return self.compiled.residual(u)
         q = u / self.scale
         eta, d_pose, d_theta = self.mechanism.linearize(self.path.gamma(q[0]), q[1:])
         J = np.empty((len(eta), len(u)))
@@ -123,6 +131,8 @@ class Curve:
         Returns ``(u, ok, steps, moved)``; ``ok`` is False when it did not converge within
         :data:`MAX_NEWTON` iterations, diverged, or its first step exceeded ``max_first``.
         """
+        if self.compiled is not None:
+            return self.compiled.newton(u, max_first)
         u = np.array(u, dtype=float)
         start, last = u.copy(), np.inf
         for k in range(MAX_NEWTON):
@@ -151,6 +161,8 @@ class Curve:
         bifurcation point the bordered matrix ``[J_u; normal^T]`` becomes singular and Newton
         slows down; it then returns its best point after ``iters`` iterations.
         """
+        if self.compiled is not None:
+            return self.compiled.bordered_newton(u, normal, iters)
         u = np.array(u, dtype=float)
         rhs = np.zeros(len(u))
         last = np.inf
