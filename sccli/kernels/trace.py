@@ -15,7 +15,7 @@ from sccli.kernels.model import Model, model
 
 
 class CompiledCurve:
-    """Compiled evaluations for one :class:`~sccli.curve.trace.Curve` (built by :func:`for_curve`)."""
+    """Compiled evaluations for one :class:`~sccli.curve.trace.Curve` (see :func:`for_curve`)."""
 
     def __init__(self, curve, m: Model):
         from sccli.kernels import compiled
