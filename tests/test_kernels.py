@@ -1,0 +1,126 @@
+"""The compiled kernels (sccli.kernels) give the numpy path's numbers.
+
+Truth is the reference implementation: :func:`sccli.core.sc.linearize` (numpy, every leg model
+and platform) and the plain-float / numpy integrators and tracer, which the accuracy tests
+hold to closed forms. Compiled and fallback must agree to 1e-12 on every built-in scenario.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from sccli.core import sc
+from sccli.curve.classify import Settings, classify
+from sccli.kernels.model import model
+from sccli.motion.track import track
+from sccli.spec import known_scenarios, load_scenario
+
+pytest.importorskip("numba")
+from sccli.curve.trace import Curve  # noqa: E402
+from sccli.kernels import compiled  # noqa: E402
+from sccli.kernels.trace import CompiledCurve  # noqa: E402
+
+AGREE = 1e-12
+#: Built-in mechanisms on translating variants of the built-in paths: every leg model on
+#: point and pose platforms (the built-in prismatic and pose scenarios turn or curve).
+TRANSLATING = {
+    "five_bar_paper": [],
+    "delta_line": [],
+    "hexa_paper": [],
+    "stewart_line": ["path={type: line, start: [0.1, 0, 0.6, 0, 0, 0], direction: [0, 1, 0],"
+                     " s_range: [-0.1, 0.1]}", "run.duration=2"],
+    "rpr3_line": ["path={type: line, start: [0, 0, 0], direction: [1, 0],"
+                  " s_range: [-0.05, 0.15]}", "run.duration=2"],
+    "rrr3_line": ["path={type: line, start: [0, 0, 0], direction: [0.6, 0.8],"
+                  " s_range: [-0.02, 0.02]}", "run.duration=2"],
+}  # fmt: skip
+SOURCE = {"stewart_line": "stewart_arc", "rpr3_line": "rpr3_turn", "rrr3_line": "rrr3_spline"}
+
+
+def scenario(name):
+    return load_scenario(SOURCE.get(name, name), TRANSLATING[name])
+
+
+def test_the_kernels_cover_every_leg_model_and_platform_on_translating_paths():
+    covered = {(s.mechanism.kind, s.mechanism.platform.name) for s in map(scenario, TRANSLATING)}
+    assert {k for k, _ in covered} == {"planar_rotary_rod", "spatial_rotary_rod", "prismatic"}
+    assert {p for _, p in covered} == {"point2", "point3", "planar_pose", "spatial_pose"}
+    for name in TRANSLATING:
+        s = scenario(name)
+        assert model(s.mechanism, s.path) is not None, name
+
+
+def test_turning_and_curved_paths_are_left_to_numpy():
+    for name in ("rpr3_turn", "rrr3_spline", "stewart_arc"):
+        s = load_scenario(name)
+        assert model(s.mechanism, s.path) is None
+
+
+@settings(max_examples=25, deadline=None)
+@given(st.sampled_from(sorted(TRANSLATING)), st.floats(-0.05, 0.05), st.integers(0, 2**31))
+def test_compiled_point_equals_linearize(name, s_value, seed):
+    s = scenario(name)
+    m = model(s.mechanism, s.path)
+    theta = s.q0[1:] + np.random.default_rng(seed).uniform(-0.3, 0.3, m.n)
+    q = np.concatenate([[s_value], theta])
+    ref = sc.linearize(s.mechanism, s.path, q)
+    eta, js, d = np.empty(m.n), np.empty(m.n), np.empty(m.n)
+    compiled.point(m.chains, m.u, s_value, theta, eta, js, d)
+    np.testing.assert_allclose(eta, ref.eta, rtol=0, atol=AGREE)
+    np.testing.assert_allclose(js, ref.j_s, rtol=0, atol=AGREE)
+    np.testing.assert_allclose(d, ref.d_theta, rtol=0, atol=AGREE)
+    curve = Curve(s.mechanism, s.path, q)
+    lin = CompiledCurve(curve, m).lin(curve.to_u(q))
+    np.testing.assert_allclose(lin.d_pose, ref.d_pose, rtol=0, atol=AGREE)
+    mine, theirs = sc.measures(lin), sc.measures(ref)
+    for field in ("theta", "s_chain", "nu"):
+        np.testing.assert_allclose(getattr(mine, field), getattr(theirs, field), atol=AGREE)
+    eta_u, jac = CompiledCurve(curve, m).residual(curve.to_u(q))
+    np.testing.assert_allclose(jac, ref.jacobian() / curve.scale, rtol=0, atol=AGREE)
+
+
+def _tracks(s, monkeypatch):
+    tol, near = s.tolerances
+    out = {}
+    for mode in ("numpy", "numba"):
+        monkeypatch.setenv("SCCLI_KERNELS", mode)
+        out[mode] = track(s.mechanism, s.path, s.q0, s.track_settings, tol, near)
+    return out["numpy"], out["numba"]
+
+
+@pytest.mark.parametrize("name", sorted(TRANSLATING))
+def test_compiled_track_agrees_with_the_float_loop(name, monkeypatch):
+    ref, fast = _tracks(scenario(name), monkeypatch)
+    assert (fast.status, fast.message) == (ref.status, ref.message)
+    assert fast.q.shape == ref.q.shape
+    np.testing.assert_allclose(fast.q, ref.q, rtol=0, atol=AGREE)
+    assert [e.point.label for e in fast.events] == [e.point.label for e in ref.events]
+    np.testing.assert_allclose([e.t for e in fast.events], [e.t for e in ref.events], atol=1e-9)
+
+
+@pytest.mark.parametrize("name", known_scenarios())
+def test_compiled_classify_agrees_on_every_built_in_scenario(name):
+    s = load_scenario(name)
+    st_ = Settings(**s.classify_options)
+    ref = classify(s.mechanism, s.path, s.q0, st_, compiled=False)
+    fast = classify(s.mechanism, s.path, s.q0, st_, compiled=True)
+    assert (fast.status, fast.message) == (ref.status, ref.message)
+    assert [(e.kind, e.near, e.chains) for e in fast.events] == [
+        (e.kind, e.near, e.chains) for e in ref.events
+    ]
+    for a, b in zip(fast.events, ref.events, strict=True):
+        np.testing.assert_allclose(a.q, b.q, rtol=0, atol=AGREE)
+    np.testing.assert_allclose(fast.curve.q, ref.curve.q, rtol=0, atol=AGREE)
+
+
+def test_policy_keeps_numba_off_short_runs(monkeypatch):
+    from sccli.kernels import policy
+
+    monkeypatch.setenv("SCCLI_KERNELS", "auto")
+    assert not policy.use_compiled(0.01)
+    assert policy.use_compiled(100.0)
+    monkeypatch.setenv("SCCLI_KERNELS", "numpy")
+    assert not policy.use_compiled(100.0)
