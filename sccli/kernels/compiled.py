@@ -147,48 +147,48 @@ def field(chains, u, gain, prof, normalize, t, q, scratch, work, out):
 
 
 @njit(cache=True)
-def rk4(chains, u, gain, prof, normalize, lo, hi, h, k0, k1, out):
-    """RK4 steps ``k0 .. k1 - 1`` from ``out[k0]``, writing ``out[k + 1]``.
+def rk4(chains, u, gain, prof, normalize, lo, hi, h, k0, buf):
+    """RK4 steps ``k0 .. k0 + len(buf) - 2`` from the state ``buf[0]``, writing ``buf[j + 1]``.
 
-    Returns ``(k, code)``: the step where it ended (``k1`` when all were taken) and why
-    (:data:`STOPPED`: ``s`` outside ``[lo, hi]`` at the start of step ``k``).
+    Returns ``(j, code)``: the steps taken and why the run ended (:data:`OK` when all were
+    taken; :data:`STOPPED`: ``s`` outside ``[lo, hi]`` at the start of step ``k0 + j``).
     """
-    n1 = out.shape[1]
+    n1 = buf.shape[1]
     h2, h6 = 0.5 * h, h / 6.0
     scratch = np.zeros((3, n1))
     work = np.zeros((5, n1))
     s1, s2, s3, s4 = np.zeros(n1), np.zeros(n1), np.zeros(n1), np.zeros(n1)
     y = np.zeros(n1)
-    for k in range(k0, k1):
-        q = out[k]
-        t = k * h
+    for j in range(buf.shape[0] - 1):
+        q = buf[j]
+        t = (k0 + j) * h
         code = field(chains, u, gain, prof, normalize, t, q, scratch, work, s1)
         if code != OK:
-            return k, code
+            return j, code
         if not lo <= q[0] <= hi:
-            return k, STOPPED
-        for j in range(n1):
-            y[j] = q[j] + h2 * s1[j]
+            return j, STOPPED
+        for i in range(n1):
+            y[i] = q[i] + h2 * s1[i]
         code = field(chains, u, gain, prof, normalize, t + h2, y, scratch, work, s2)
         if code != OK:
-            return k, code
-        for j in range(n1):
-            y[j] = q[j] + h2 * s2[j]
+            return j, code
+        for i in range(n1):
+            y[i] = q[i] + h2 * s2[i]
         code = field(chains, u, gain, prof, normalize, t + h2, y, scratch, work, s3)
         if code != OK:
-            return k, code
-        for j in range(n1):
-            y[j] = q[j] + h * s3[j]
+            return j, code
+        for i in range(n1):
+            y[i] = q[i] + h * s3[i]
         code = field(chains, u, gain, prof, normalize, t + h, y, scratch, work, s4)
         if code != OK:
-            return k, code
+            return j, code
         total = 0.0
-        for j in range(n1):
-            out[k + 1, j] = q[j] + h6 * (s1[j] + 2.0 * (s2[j] + s3[j]) + s4[j])
-            total += out[k + 1, j]
+        for i in range(n1):
+            buf[j + 1, i] = q[i] + h6 * (s1[i] + 2.0 * (s2[i] + s3[i]) + s4[i])
+            total += buf[j + 1, i]
         if not math.isfinite(total):
-            return k, NONFINITE
-    return k1, OK
+            return j, NONFINITE
+    return buf.shape[0] - 1, OK
 
 
 @njit(cache=True)

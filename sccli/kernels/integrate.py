@@ -1,4 +1,10 @@
-"""The compiled RK4 run of ``track`` (:func:`sccli.motion.integrate.rk4`, same samples)."""
+"""The compiled RK4 run of ``track``: the samples of :func:`sccli.motion.integrate.rk4`.
+
+:func:`compiled_rk4_chunks` yields the run in chunks of samples (bounded memory, for a
+streamed run); :func:`compiled_rk4` returns it whole as an
+:class:`~sccli.motion.integrate.Integration`. Both return None when the kernels do not cover
+the mechanism, path or profile, or would not win (:func:`sccli.kernels.use_compiled`).
+"""
 
 from __future__ import annotations
 
@@ -7,54 +13,97 @@ import numpy as np
 from sccli.kernels.model import model, packed_profile
 from sccli.motion.integrate import Integration, steps
 
-#: Seconds the numpy / plain-float RK4 loop spends per step and chain (measured; for the policy).
+#: Seconds the plain-float RK4 loop spends per step and chain (measured; for the policy).
 NUMPY_STEP_COST = 1.5e-5
-#: Progress is reported after each of this many chunks of the run.
-CHUNKS = 50
+#: Samples per chunk.
+CHUNK = 8192
 
 _MESSAGES = {1: "float division by zero", 2: "math domain error"}
 
 
-def compiled_rk4(mechanism, path, q0, run, stop=None, progress=None) -> Integration | None:
-    """The RK4 run of eq. 19 by the compiled kernels, or None when they do not cover it or
-    would not win (:func:`sccli.kernels.use_compiled`).
+class CompiledChunks:
+    """An iterator of ``(t, q)`` sample chunks, consecutive and not overlapping (the first
+    starts with ``q0``); ``status`` and ``message`` are final once it is exhausted
+    (``completed``, ``stopped`` or ``failed``, as :class:`~sccli.motion.integrate.Integration`)."""
+
+    def __init__(self, m, prof, q0, run, stop, progress, chunk):
+        self.status, self.message = "completed", "completed"
+        self._it = self._run(m, prof, q0, run, stop, progress, chunk)
+
+    def __iter__(self):
+        return self._it
+
+    def _run(self, m, prof, q0, run, stop, progress, chunk):
+        from sccli.kernels import compiled
+
+        n_steps, h = steps(run.duration, run.rate)
+        lo, hi = (float(x) for x in run_range(stop))
+        gain = np.array([float(g) for g in run.gain])
+        state = np.array([float(x) for x in q0])
+        k = 0
+        yield np.zeros(1), state[None].copy()
+        while k < n_steps:
+            buf = np.empty((min(chunk, n_steps - k) + 1, len(state)))
+            buf[0] = state
+            j, code = compiled.rk4(m.chains, m.u, gain, prof, run.normalize, lo, hi, h, k, buf)
+            if j:
+                yield h * np.arange(k + 1, k + j + 1), buf[1 : j + 1]
+            k, state = k + j, buf[j]
+            if progress is not None:
+                progress(k / n_steps)
+            if code != compiled.OK:
+                self._fail(code, k, h, state, stop)
+                break
+        if progress is not None:
+            progress(1.0)
+
+    def _fail(self, code, k, h, state, stop):
+        from sccli.kernels import compiled
+
+        if code == compiled.STOPPED:
+            self.status, self.message = "stopped", stop(k * h, state.tolist(), None)
+        elif code == compiled.NONFINITE:
+            self.status = "failed"
+            self.message = f"integration failed at t = {k * h + h:.6g} s: non-finite state"
+        else:
+            self.status = "failed"
+            self.message = f"integration failed at t = {k * h:.6g} s: {_MESSAGES[code]}"
+
+
+def run_range(stop) -> tuple[float, float]:
+    """The ``s_range`` a ``stop`` callback of :func:`sccli.motion.track` checks (``bounds``)."""
+    return getattr(stop, "bounds", (-np.inf, np.inf))
+
+
+def compiled_rk4_chunks(mechanism, path, q0, run, stop=None, progress=None, chunk=CHUNK):
+    """The RK4 run of eq. 19 on the compiled kernels as :class:`CompiledChunks`, or None.
 
     Parameters
     ----------
     mechanism, path, q0, run
         As for :func:`sccli.motion.track.track`.
-    stop : callable(t, q, qdot) -> str or None
-        Formats the message when ``s`` leaves ``path.s_range``.
+    stop : callable(t, q, qdot) -> str or None, with ``bounds = (lo, hi)``
+        Ends the run where ``s`` leaves ``[lo, hi]`` and formats the message.
     progress : callable(fraction) or None
+    chunk : int
+        Samples per chunk.
     """
     from sccli.kernels.policy import use_compiled
 
     if run.integrator != "rk4":
         return None
     m, prof = model(mechanism, path), packed_profile(run.b)
-    n_steps, h = steps(run.duration, run.rate)
+    n_steps = steps(run.duration, run.rate)[0]
     if m is None or prof is None or not use_compiled(n_steps * m.n * NUMPY_STEP_COST):
         return None
-    from sccli.kernels import compiled
+    return CompiledChunks(m, prof, q0, run, stop, progress, chunk)
 
-    lo, hi = (float(x) for x in path.s_range)
-    gain = np.array([float(g) for g in run.gain])
-    out = np.empty((n_steps + 1, len(q0)))
-    out[0] = [float(x) for x in q0]
-    k, code, chunk = 0, compiled.OK, max(1, -(-n_steps // CHUNKS))
-    while k < n_steps and code == compiled.OK:
-        end = min(n_steps, k + chunk)
-        k, code = compiled.rk4(m.chains, m.u, gain, prof, run.normalize, lo, hi, h, k, end, out)
-        if progress is not None:
-            progress(k / n_steps)
-    status, message, last = "completed", "completed", k
-    if code == compiled.STOPPED:
-        t = k * h
-        status, message = "stopped", stop(t, out[k].tolist(), None)
-    elif code == compiled.NONFINITE:
-        status, message = "failed", f"integration failed at t = {k * h + h:.6g} s: non-finite state"
-    elif code != compiled.OK:
-        status, message = "failed", f"integration failed at t = {k * h:.6g} s: {_MESSAGES[code]}"
-    if progress is not None:
-        progress(1.0)
-    return Integration(h * np.arange(last + 1), out[: last + 1], status, message)
+
+def compiled_rk4(mechanism, path, q0, run, stop=None, progress=None) -> Integration | None:
+    """:func:`compiled_rk4_chunks` joined into one :class:`~sccli.motion.integrate.Integration`."""
+    chunks = compiled_rk4_chunks(mechanism, path, q0, run, stop, progress)
+    if chunks is None:
+        return None
+    parts = list(chunks)
+    t = np.concatenate([p[0] for p in parts])
+    return Integration(t, np.concatenate([p[1] for p in parts]), chunks.status, chunks.message)

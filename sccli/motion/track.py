@@ -218,4 +218,5 @@ def _range_stop(path):
             return f"s = {q[0]:.6g} left the path's s_range [{lo:g}, {hi:g}] at t = {t:.6g} s"
         return None
 
+    stop.bounds = (lo, hi)
     return stop
