@@ -120,7 +120,30 @@ def test_policy_keeps_numba_off_short_runs(monkeypatch):
     from sccli.kernels import policy
 
     monkeypatch.setenv("SCCLI_KERNELS", "auto")
+    monkeypatch.setattr(policy, "loaded", lambda: False)
     assert not policy.use_compiled(0.01)
     assert policy.use_compiled(100.0)
+    monkeypatch.setattr(policy, "loaded", lambda: True)  # numba already paid for
+    assert policy.use_compiled(0.01)
     monkeypatch.setenv("SCCLI_KERNELS", "numpy")
     assert not policy.use_compiled(100.0)
+
+
+def test_a_one_shot_classify_and_a_short_track_do_not_import_numba():
+    import subprocess
+    import sys
+
+    code = (
+        "import sys\n"
+        "from sccli.spec import load_scenario\n"
+        "from sccli.curve.classify import Settings, classify\n"
+        "from sccli.motion.track import track\n"
+        "s = load_scenario('five_bar_paper', ['run.duration=1'])\n"
+        "classify(s.mechanism, s.path, s.q0, Settings(**s.classify_options))\n"
+        "track(s.mechanism, s.path, s.q0, s.track_settings, *s.tolerances)\n"
+        "print('numba' in sys.modules)\n"
+    )
+    env = {k: v for k, v in __import__("os").environ.items() if k != "SCCLI_KERNELS"}
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == "False"

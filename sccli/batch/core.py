@@ -43,11 +43,24 @@ def classify_many(scenarios: Sequence, *, progress: Callable[[int], None] | None
     Returns
     -------
     list of Outcome
+
+    Notes
+    -----
+    The batch uses the compiled tracer loops of :mod:`sccli.kernels` (shared by every case of
+    the batch, whatever the mechanism's parameters) when the whole batch is long enough to
+    pay for loading numba; the results are those of :func:`sccli.curve.classify.classify`
+    either way (to 1e-12, tested).
     """
-    from sccli.curve.classify import Settings, classify
+    from sccli.curve.classify import CLASSIFY_COST, Settings, classify
+    from sccli.kernels.policy import warm
+
+    scenarios = list(scenarios)
+    work = sum(CLASSIFY_COST * getattr(s.mechanism, "n", 0) for s in scenarios)
+    compiled = warm(work)  # one decision for the batch: numba loads once
 
     def one(sc_):
-        return classify(sc_.mechanism, sc_.path, sc_.q0, Settings(**sc_.classify_options))
+        settings = Settings(**sc_.classify_options)
+        return classify(sc_.mechanism, sc_.path, sc_.q0, settings, compiled=compiled)
 
     return _run(scenarios, one, progress)
 
@@ -63,14 +76,33 @@ def track_many(scenarios: Sequence, *, progress: Callable[[int], None] | None = 
     Returns
     -------
     list of Outcome
+
+    Notes
+    -----
+    A batch long enough to pay for loading numba runs every case its kernels cover compiled
+    (the same samples as the float loop, to 1e-12, tested).
     """
+    from sccli.kernels.integrate import NUMPY_STEP_COST
+    from sccli.kernels.policy import warm
+    from sccli.motion.integrate import steps
     from sccli.motion.track import track
+
+    scenarios = list(scenarios)
+    warm(sum(_steps(s, steps) * NUMPY_STEP_COST for s in scenarios))  # numba loads once
 
     def one(sc_):
         tol, near_tol = sc_.tolerances
         return track(sc_.mechanism, sc_.path, sc_.q0, sc_.track_settings, tol, near_tol)
 
     return _run(scenarios, one, progress)
+
+
+def _steps(sc_, steps) -> float:
+    """Chain-steps of a case's RK4 run (0 when the case is broken)."""
+    try:
+        return steps(sc_.track_settings.duration, sc_.track_settings.rate)[0] * sc_.mechanism.n
+    except Exception:  # a broken case fails in its own run, not here
+        return 0.0
 
 
 def _run(scenarios, one, progress) -> list[Outcome]:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import importlib.util
 import os
+import sys
 from functools import cache
 from pathlib import Path
 
@@ -13,6 +14,8 @@ ENV = "SCCLI_KERNELS"
 LOAD_COST = 0.5
 #: Seconds the first-ever compile of the track kernels costs (measured, cold cache).
 COMPILE_COST = 8.0
+#: Once numba is loaded in the process, work above this (s) runs compiled (call overhead).
+LOADED_COST = 1e-3
 
 
 @cache
@@ -39,4 +42,21 @@ def use_compiled(numpy_seconds: float) -> bool:
         return False
     if mode == "numba":
         return True
+    if loaded():
+        return numpy_seconds > LOADED_COST
     return numpy_seconds > (LOAD_COST if cached() else COMPILE_COST)
+
+
+def loaded() -> bool:
+    """The compiled kernels are already imported in this process (numba's cost is paid)."""
+    return "sccli.kernels.compiled" in sys.modules
+
+
+def warm(numpy_seconds: float) -> bool:
+    """Load the compiled kernels now if work of ``numpy_seconds`` in all (a batch of cases
+    each too short to pay for them alone) pays for them; True when they are loaded."""
+    if use_compiled(numpy_seconds):
+        import sccli.kernels.compiled  # noqa: F401
+
+        return True
+    return False
