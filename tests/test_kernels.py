@@ -7,6 +7,10 @@ hold to closed forms. Compiled and fallback must agree to 1e-12 on every built-i
 
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -130,9 +134,6 @@ def test_policy_keeps_numba_off_short_runs(monkeypatch):
 
 
 def test_a_one_shot_classify_and_a_short_track_do_not_import_numba():
-    import subprocess
-    import sys
-
     code = (
         "import sys\n"
         "from sccli.spec import load_scenario\n"
@@ -143,7 +144,7 @@ def test_a_one_shot_classify_and_a_short_track_do_not_import_numba():
         "track(s.mechanism, s.path, s.q0, s.track_settings, *s.tolerances)\n"
         "print('numba' in sys.modules)\n"
     )
-    env = {k: v for k, v in __import__("os").environ.items() if k != "SCCLI_KERNELS"}
+    env = {k: v for k, v in os.environ.items() if k != "SCCLI_KERNELS"}
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip() == "False"
