@@ -148,3 +148,42 @@ def test_a_one_shot_classify_and_a_short_track_do_not_import_numba():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip() == "False"
+
+
+@pytest.mark.parametrize("name", sorted(TRANSLATING))
+def test_compiled_batches_equal_numpy(name, monkeypatch):
+    """Measures, recorded rates and b(t) of a batch: compiled == numpy (and the SVD by
+    one-sided Jacobi gives numpy's smallest singular value), also near singular points."""
+    from sccli.kernels import batched
+    from sccli.motion.controller import sc_rate
+
+    s = scenario(name)
+    rng = np.random.default_rng(7)
+    count = 400
+    q = np.tile(s.q0, (count, 1))
+    q[:, 0] += np.linspace(-0.05, 0.05, count)
+    q[:, 1:] += rng.uniform(-0.4, 0.4, (count, s.mechanism.n))
+    lin = sc.linearize(s.mechanism, s.path, q)
+    b = rng.uniform(0.5, 2.0, count)
+    monkeypatch.setattr(batched, "loaded", lambda: False)
+    ref_m, ref_r = sc.measures(lin), sc_rate(lin, b, s.track_settings.gain, False)
+    monkeypatch.setattr(batched, "loaded", lambda: True)
+    got_m, got_r = sc.measures(lin), sc_rate(lin, b, s.track_settings.gain, False)
+    for field in ("theta", "s_chain", "s", "nu"):
+        np.testing.assert_allclose(getattr(got_m, field), getattr(ref_m, field), atol=AGREE)
+    scale = np.abs(ref_r).max()
+    np.testing.assert_allclose(got_r, ref_r, rtol=0, atol=AGREE * max(1.0, scale))
+    t = np.linspace(0, s.track_settings.duration, count)
+    profile = s.track_settings.b
+    np.testing.assert_array_equal(batched.profile_values(profile, t), [profile(x) for x in t])
+
+
+def test_jacobi_smallest_singular_value_at_rank_deficiency():
+    rng = np.random.default_rng(3)
+    for n in range(2, 7):
+        a = rng.normal(size=(n + 1, n))
+        a[:, -1] = a[:, :-1] @ rng.normal(size=n - 1)  # rank n - 1
+        assert compiled.sigma_min(a.copy()) < 1e-14 * np.abs(a).max()
+        b = rng.normal(size=(n + 1, n))
+        expect = np.linalg.svd(b, compute_uv=False)[-1]
+        assert abs(compiled.sigma_min(b.copy()) - expect) <= 1e-14 * np.abs(b).max()

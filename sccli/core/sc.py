@@ -184,7 +184,16 @@ class Measures:
 
 
 def measures(lin: Linearization) -> Measures:
-    """Compute the scale-free measures of a :class:`Linearization`."""
+    """Compute the scale-free measures of a :class:`Linearization`.
+
+    A large diagonal batch goes to the compiled kernel when numba is already loaded
+    (:func:`sccli.kernels.batched.measures`, the same numbers to about 1e-15).
+    """
+    from sccli.kernels.batched import measures as compiled_measures
+
+    fast = compiled_measures(lin)
+    if fast is not None:
+        return fast
     w = lin.twist_weights
     row = np.maximum(np.linalg.norm(lin.d_pose / w, axis=-1), 1e-300)  # |D_p phi_i|
     speed = np.maximum(np.linalg.norm(lin.tangent * w, axis=-1), 1e-300)  # |gamma'|

@@ -304,3 +304,87 @@ def bordered_newton(chains, u, scale, x0, normal, length, xtol, eta_tol, iters):
         if last <= xtol or last <= 1e-8 * length:
             break
     return x
+
+
+@njit(cache=True)
+def sigma_min(b):
+    """Smallest singular value of the ``(m, k)`` matrix ``b`` (``m >= k``; destroyed), by
+    one-sided Jacobi: columns are rotated until orthogonal, their norms are then the singular
+    values (accurate to about ``eps`` times the largest, as LAPACK's)."""
+    m, k = b.shape
+    for _ in range(60):
+        rotated = False
+        for p in range(k - 1):
+            for r in range(p + 1, k):
+                alpha, beta, gamma = 0.0, 0.0, 0.0
+                for i in range(m):
+                    alpha += b[i, p] * b[i, p]
+                    beta += b[i, r] * b[i, r]
+                    gamma += b[i, p] * b[i, r]
+                if gamma == 0.0 or abs(gamma) <= 1e-15 * math.sqrt(alpha * beta):
+                    continue
+                rotated = True
+                zeta = (beta - alpha) / (2.0 * gamma)
+                t = (1.0 if zeta >= 0 else -1.0) / (abs(zeta) + math.sqrt(1.0 + zeta * zeta))
+                c = 1.0 / math.sqrt(1.0 + t * t)
+                s = c * t
+                for i in range(m):
+                    x, y = b[i, p], b[i, r]
+                    b[i, p] = c * x - s * y
+                    b[i, r] = s * x + c * y
+        if not rotated:
+            break
+    low = np.inf
+    for p in range(k):
+        total = 0.0
+        for i in range(m):
+            total += b[i, p] * b[i, p]
+        low = min(low, math.sqrt(total))
+    return low
+
+
+@njit(cache=True)
+def measures_diagonal(d_pose, tangent, j_s, d_theta, w, scale, theta, s_chain, s, nu):
+    """The scale-free measures of :func:`sccli.core.sc.measures` for diagonal ``J_theta`` at
+    ``N`` points, into ``theta, s_chain (N, n)`` and ``s, nu (N,)``."""
+    count, n, dof = d_pose.shape
+    aug_t = np.empty((n + 1, n))
+    for k in range(count):
+        speed = 0.0
+        for j in range(dof):
+            speed += (tangent[k, j] * w[j]) ** 2
+        speed = max(math.sqrt(speed), 1e-300)
+        top = 0.0
+        aug_t[:, :] = 0.0
+        for i in range(n):
+            row = 0.0
+            for j in range(dof):
+                row += (d_pose[k, i, j] / w[j]) ** 2
+            row = max(math.sqrt(row), 1e-300)
+            js_hat = j_s[k, i] / (row * speed)
+            jt_hat = d_theta[k, i] / (row * scale[i])
+            theta[k, i] = abs(jt_hat)
+            s_chain[k, i] = abs(js_hat)
+            top = max(top, abs(js_hat))
+            norm = math.sqrt(1.0 + jt_hat * jt_hat)
+            aug_t[0, i] = js_hat / norm
+            aug_t[i + 1, i] = jt_hat / norm
+        s[k] = top
+        nu[k] = sigma_min(aug_t)
+
+
+@njit(cache=True)
+def rates(eta, j_s, d_theta, gain, b, normalize, out):
+    """Eq. 19 at ``N`` points (:func:`rate` on each); NaN where ``nu = 0`` exactly."""
+    count, n = eta.shape
+    work = np.zeros((5, n + 1))
+    for k in range(count):
+        if rate(eta[k], j_s[k], d_theta[k], gain, b[k], normalize, work, out[k]) != OK:
+            out[k, :] = np.nan
+
+
+@njit(cache=True)
+def profiles(p, t, out):
+    """``b(t)`` of a packed profile at every ``t`` (:func:`profile`)."""
+    for k in range(len(t)):
+        out[k] = profile(p, t[k])

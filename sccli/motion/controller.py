@@ -52,7 +52,15 @@ def min_norm(J: np.ndarray, nu: np.ndarray, v: np.ndarray) -> np.ndarray:
 
 
 def sc_rate(lin: sc.Linearization, b, gain, normalize: bool = False) -> np.ndarray:
-    """Eq. 19 at points ``lin.q``: ``qdot``, shape ``(..., n+1)``; ``b`` shape ``(...)``."""
+    """Eq. 19 at points ``lin.q``: ``qdot``, shape ``(..., n+1)``; ``b`` shape ``(...)``.
+
+    A large diagonal batch goes to the compiled kernel when numba is already loaded
+    (:func:`sccli.kernels.batched.rates`; NaN where ``nu = 0`` exactly)."""
+    from sccli.kernels.batched import rates
+
+    fast = rates(lin, b, gain, normalize)
+    if fast is not None:
+        return fast
     nu = lin.nu()
     x = min_norm(lin.jacobian(), nu, np.asarray(gain) * lin.eta)
     scale = np.asarray(b, dtype=float)

@@ -26,6 +26,7 @@ from sccli.core import sc
 from sccli.core.text import vector
 from sccli.curve.events import polish_type_b
 from sccli.curve.trace import Curve
+from sccli.kernels.batched import profile_values
 from sccli.kernels.integrate import compiled_rk4
 from sccli.motion.controller import sc_field, sc_rate
 from sccli.motion.integrate import INTEGRATORS
@@ -249,7 +250,9 @@ def track(mechanism, path, q0, run, tol=sc.TOL, near_tol=sc.NEAR_TOL, progress=N
             f" s = {stall.q[0]:.6g}, theta = {vector(stall.q[1:])}, approached by"
             f" t = {t[-1]:.6g} s: nu -> 0, qdot = b nu has a stationary point"
         )
-    b = np.array([run.b(float(x)) for x in t])
+    b = profile_values(run.b, t)
+    if b is None:
+        b = np.array([run.b(float(x)) for x in t])
     qdot = _record_rate(lin, b, run.gain, run.normalize)
     events = find_passages(mechanism, path, t, q, qdot, tol, near_tol)
     return TrackResult(
