@@ -10,6 +10,7 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
+from contextlib import contextmanager
 
 import numpy as np
 import pytest
@@ -44,6 +45,19 @@ TRANSLATING = {
 SOURCE = {"stewart_line": "stewart_arc", "rpr3_line": "rpr3_turn", "rrr3_line": "rrr3_spline"}
 
 
+@contextmanager
+def numpy_only():
+    """The reference: no compiled kernel anywhere (``SCCLI_KERNELS=numpy``)."""
+    old = os.environ.get("SCCLI_KERNELS")
+    os.environ["SCCLI_KERNELS"] = "numpy"
+    try:
+        yield
+    finally:
+        os.environ.pop("SCCLI_KERNELS")
+        if old is not None:
+            os.environ["SCCLI_KERNELS"] = old
+
+
 def scenario(name):
     return load_scenario(SOURCE.get(name, name), TRANSLATING[name])
 
@@ -70,7 +84,9 @@ def test_compiled_point_equals_linearize(name, s_value, seed):
     m = model(s.mechanism, s.path)
     theta = s.q0[1:] + np.random.default_rng(seed).uniform(-0.3, 0.3, m.n)
     q = np.concatenate([[s_value], theta])
-    ref = sc.linearize(s.mechanism, s.path, q)
+    with numpy_only():
+        ref = sc.linearize(s.mechanism, s.path, q)
+        theirs = sc.measures(ref)
     eta, js, d = np.empty(m.n), np.empty(m.n), np.empty(m.n)
     compiled.point(m.chains, m.u, s_value, theta, eta, js, d)
     np.testing.assert_allclose(eta, ref.eta, rtol=0, atol=AGREE)
@@ -79,7 +95,7 @@ def test_compiled_point_equals_linearize(name, s_value, seed):
     curve = Curve(s.mechanism, s.path, q)
     lin = CompiledCurve(curve, m).lin(curve.to_u(q))
     np.testing.assert_allclose(lin.d_pose, ref.d_pose, rtol=0, atol=AGREE)
-    mine, theirs = sc.measures(lin), sc.measures(ref)
+    mine = sc.measures(lin)
     for field in ("theta", "s_chain", "nu"):
         np.testing.assert_allclose(getattr(mine, field), getattr(theirs, field), atol=AGREE)
     eta_u, jac = CompiledCurve(curve, m).residual(curve.to_u(q))
@@ -106,10 +122,12 @@ def test_compiled_track_agrees_with_the_float_loop(name, monkeypatch):
 
 
 @pytest.mark.parametrize("name", known_scenarios())
-def test_compiled_classify_agrees_on_every_built_in_scenario(name):
+def test_compiled_classify_agrees_on_every_built_in_scenario(name, monkeypatch):
     s = load_scenario(name)
     st_ = Settings(**s.classify_options)
+    monkeypatch.setenv("SCCLI_KERNELS", "numpy")
     ref = classify(s.mechanism, s.path, s.q0, st_, compiled=False)
+    monkeypatch.setenv("SCCLI_KERNELS", "numba")
     fast = classify(s.mechanism, s.path, s.q0, st_, compiled=True)
     assert (fast.status, fast.message) == (ref.status, ref.message)
     assert [(e.kind, e.near, e.chains) for e in fast.events] == [
@@ -117,7 +135,9 @@ def test_compiled_classify_agrees_on_every_built_in_scenario(name):
     ]
     for a, b in zip(fast.events, ref.events, strict=True):
         np.testing.assert_allclose(a.q, b.q, rtol=0, atol=AGREE)
-    np.testing.assert_allclose(fast.curve.q, ref.curve.q, rtol=0, atol=AGREE)
+    # samples are corrector results: they agree to the corrector's tolerance (Curve.xtol)
+    xtol = Curve(s.mechanism, s.path, s.q0).xtol
+    np.testing.assert_allclose(fast.curve.q, ref.curve.q, rtol=0, atol=10 * xtol)
 
 
 def test_policy_keeps_numba_off_short_runs(monkeypatch):
@@ -163,7 +183,11 @@ def test_compiled_batches_equal_numpy(name, monkeypatch):
     q = np.tile(s.q0, (count, 1))
     q[:, 0] += np.linspace(-0.05, 0.05, count)
     q[:, 1:] += rng.uniform(-0.4, 0.4, (count, s.mechanism.n))
-    lin = sc.linearize(s.mechanism, s.path, q)
+    with numpy_only():
+        lin = sc.linearize(s.mechanism, s.path, q)
+    fast = batched.linearize(s.mechanism, s.path, q)
+    for field in ("eta", "j_s", "d_theta", "d_pose", "tangent"):
+        np.testing.assert_allclose(getattr(fast, field), getattr(lin, field), atol=AGREE)
     b = rng.uniform(0.5, 2.0, count)
     monkeypatch.setattr(batched, "loaded", lambda: False)
     ref_m, ref_r = sc.measures(lin), sc_rate(lin, b, s.track_settings.gain, False)

@@ -96,7 +96,16 @@ class Linearization:
 
 
 def linearize(mechanism, path, q) -> Linearization:
-    """Evaluate ``eta`` and its derivatives at ``q = (s, theta)``, shape ``(..., n+1)``."""
+    """Evaluate ``eta`` and its derivatives at ``q = (s, theta)``, shape ``(..., n+1)``.
+
+    When numba is already loaded and the compiled kernels cover the mechanism and path, they
+    evaluate it (:func:`sccli.kernels.batched.linearize`, the same numbers to about 1e-15).
+    """
+    from sccli.kernels.batched import linearize as compiled_linearize
+
+    fast = compiled_linearize(mechanism, path, q)
+    if fast is not None:
+        return fast
     q = np.asarray(q, dtype=float)
     s, theta = q[..., 0], q[..., 1:]
     pose, tangent = path.gamma(s), path.tangent(s)

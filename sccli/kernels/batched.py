@@ -1,7 +1,8 @@
-"""Compiled versions of the batched numpy post-processing of a run (measures, rates, ``b``).
+"""Compiled versions of the numpy evaluations of a run (linearize, measures, rates, ``b``).
 
-Used only when numba is already loaded in the process (a run or batch that paid for it) and
-the batch is large; each returns None when it does not apply, and the caller keeps numpy.
+Used only when numba is already loaded in the process (a run or batch that paid for it), not
+forbidden (``SCCLI_KERNELS=numpy``) and, for batches, the batch is large; each returns None when
+it does not apply, and the caller keeps numpy.
 The numbers equal numpy's to about ``1e-15`` (tests hold them to 1e-12).
 """
 
@@ -9,10 +10,40 @@ from __future__ import annotations
 
 import numpy as np
 
-from sccli.kernels.policy import loaded
+from sccli.kernels import policy
 
 #: Fewest points for which the compiled batch beats numpy's batched calls.
 MIN_POINTS = 64
+#: Models of the last mechanisms and paths linearized, by identity (kept alive with them).
+_MODELS: dict = {}
+
+
+def _model(mechanism, path):
+    from sccli.kernels.model import model
+
+    key = (id(mechanism), id(path))
+    if key not in _MODELS:
+        if len(_MODELS) > 64:
+            _MODELS.clear()
+        _MODELS[key] = (mechanism, path, model(mechanism, path))
+    return _MODELS[key][2]
+
+
+def linearize(mechanism, path, q):
+    """:func:`sccli.core.sc.linearize` on the compiled kernels, or None (not loaded, or
+    a mechanism or path they do not cover)."""
+    if not loaded():
+        return None
+    m = _model(mechanism, path)
+    if m is None:
+        return None
+    from sccli.kernels.trace import linearization
+
+    return linearization(m, mechanism, path, q)
+
+
+def loaded() -> bool:
+    return policy.loaded() and policy.choice() != "numpy"
 
 
 def _applies(lin) -> bool:

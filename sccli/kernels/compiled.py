@@ -388,3 +388,12 @@ def profiles(p, t, out):
     """``b(t)`` of a packed profile at every ``t`` (:func:`profile`)."""
     for k in range(len(t)):
         out[k] = profile(p, t[k])
+
+
+@njit(cache=True)
+def linearize(chains, u, q, eta, js, d, r):
+    """:func:`point` and :func:`rod` at ``N`` points ``q (N, n+1)``, into ``eta, js, d (N, n)``
+    and ``r (N, n, 3)``."""
+    for k in range(q.shape[0]):
+        point(chains, u, q[k, 0], q[k, 1:], eta[k], js[k], d[k])
+        rod(chains, u, q[k, 0], q[k, 1:], r[k])

@@ -11,7 +11,7 @@ import numpy as np
 
 from sccli.core import sc
 from sccli.curve.trace import MAX_NEWTON
-from sccli.kernels.model import Model, model
+from sccli.kernels.model import LEVER, Model, model
 
 
 class CompiledCurve:
@@ -22,11 +22,6 @@ class CompiledCurve:
 
         self._c = compiled
         self.curve, self.model = curve, m
-        mech, path = curve.mechanism, curve.path
-        self._tangent = np.asarray(path.tangent(0.0), dtype=float)
-        self._dim = mech.legs.dim
-        self._platform = mech.platform.orientation_size
-        self._w, self._scale = mech.twist_weights, mech.actuator_scale
 
     def residual(self, u):
         n = self.model.n
@@ -51,23 +46,34 @@ class CompiledCurve:
         )  # fmt: skip
 
     def lin(self, u) -> sc.Linearization:
-        m, c = self.model, self.curve
-        q = np.asarray(u, dtype=float) / c.scale
-        n = m.n
-        eta, js, d, r = np.empty(n), np.empty(n), np.empty(n), np.empty((n, 3))
-        self._c.point(m.chains, m.u, q[0], q[1:], eta, js, d)
-        self._c.rod(m.chains, m.u, q[0], q[1:], r)
-        return sc.Linearization(
-            q, eta, js, d, self._d_pose(r), self._tangent, True, self._w, self._scale
-        )
+        q = np.asarray(u, dtype=float) / self.curve.scale
+        return linearization(self.model, self.curve.mechanism, self.curve.path, q)
 
-    def _d_pose(self, r: np.ndarray) -> np.ndarray:
-        """Rows of ``D_p phi`` on the twist from the rod vectors (:mod:`platforms`)."""
-        dim = self._dim
-        if not self._platform:
-            return r[:, :dim]
-        torque = np.cross(self.model.chains[:, 15:18], r)
-        return np.concatenate([r[:, :dim], torque[:, 2:] if dim == 2 else torque], axis=1)
+
+def linearization(m: Model, mechanism, path, q) -> sc.Linearization:
+    """:func:`sccli.core.sc.linearize` of ``mechanism`` on ``path`` at ``q (..., n+1)`` by the
+    compiled kernels of its model ``m``."""
+    from sccli.kernels import compiled
+
+    q = np.asarray(q, dtype=float)
+    flat = np.ascontiguousarray(q.reshape(-1, q.shape[-1]))
+    count, n = len(flat), m.n
+    eta, js, d = np.empty((count, n)), np.empty((count, n)), np.empty((count, n))
+    r = np.empty((count, n, 3))
+    compiled.linearize(m.chains, m.u, flat, eta, js, d, r)
+    dim = mechanism.legs.dim
+    if mechanism.platform.orientation_size:
+        torque = np.cross(m.chains[:, LEVER], r)
+        d_pose = np.concatenate([r[..., :dim], torque[..., 2:] if dim == 2 else torque], -1)
+    else:
+        d_pose = r[..., :dim]
+    lead = q.shape[:-1]
+    tangent = np.broadcast_to(np.asarray(path.tangent(0.0), dtype=float), (*lead, d_pose.shape[-1]))
+    return sc.Linearization(
+        q, eta.reshape(*lead, n), js.reshape(*lead, n), d.reshape(*lead, n),
+        d_pose.reshape(*lead, n, -1), tangent, True, mechanism.twist_weights,
+        mechanism.actuator_scale,
+    )  # fmt: skip
 
 
 def for_curve(curve) -> CompiledCurve | None:
