@@ -18,7 +18,7 @@ import math
 import numpy as np
 from numba import njit
 
-from sccli.kernels.model import ARM, HALF_ROD2, PRISMATIC
+from sccli.kernels.model import ARM, HALF_ROD2, POSE, PRISMATIC
 
 OK, DIVISION, DOMAIN, NONFINITE, STOPPED = 0, 1, 2, 3, 4
 
@@ -348,14 +348,13 @@ def measures_diagonal(d_pose, tangent, j_s, d_theta, w, scale, theta, s_chain, s
     """The scale-free measures of :func:`sccli.core.sc.measures` for diagonal ``J_theta`` at
     ``N`` points, into ``theta, s_chain (N, n)`` and ``s, nu (N,)``."""
     count, n, dof = d_pose.shape
-    aug_t = np.empty((n + 1, n))
+    col_a, col_b = np.empty(n), np.empty(n)
     for k in range(count):
         speed = 0.0
         for j in range(dof):
             speed += (tangent[k, j] * w[j]) ** 2
         speed = max(math.sqrt(speed), 1e-300)
         top = 0.0
-        aug_t[:, :] = 0.0
         for i in range(n):
             row = 0.0
             for j in range(dof):
@@ -367,10 +366,10 @@ def measures_diagonal(d_pose, tangent, j_s, d_theta, w, scale, theta, s_chain, s
             s_chain[k, i] = abs(js_hat)
             top = max(top, abs(js_hat))
             norm = math.sqrt(1.0 + jt_hat * jt_hat)
-            aug_t[0, i] = js_hat / norm
-            aug_t[i + 1, i] = jt_hat / norm
+            col_b[i] = js_hat / norm
+            col_a[i] = jt_hat / norm
         s[k] = top
-        nu[k] = sigma_min(aug_t)
+        nu[k] = sigma_min_diagonal(col_a, col_b)
 
 
 @njit(cache=True)
@@ -391,9 +390,96 @@ def profiles(p, t, out):
 
 
 @njit(cache=True)
-def linearize(chains, u, q, eta, js, d, r):
-    """:func:`point` and :func:`rod` at ``N`` points ``q (N, n+1)``, into ``eta, js, d (N, n)``
-    and ``r (N, n, 3)``."""
+def linearize(chains, u, q, eta, js, d, d_pose):
+    """:func:`point` at ``N`` points ``q (N, n+1)`` into ``eta, js, d (N, n)``, and the rows
+    of ``D_p phi`` on the twist into ``d_pose (N, n, dof)``: the rod vector ``r_i`` (its first
+    ``dof`` components on a point platform), ``(r_i, (R a_i) x r_i)`` on a pose platform
+    (planar: the z component of the cross product; :mod:`sccli.mechanisms.platforms`)."""
+    n = chains.shape[0]
+    dof = d_pose.shape[2]
+    r = np.empty((n, 3))
     for k in range(q.shape[0]):
         point(chains, u, q[k, 0], q[k, 1:], eta[k], js[k], d[k])
-        rod(chains, u, q[k, 0], q[k, 1:], r[k])
+        rod(chains, u, q[k, 0], q[k, 1:], r)
+        for i in range(n):
+            c = chains[i]
+            if c[POSE] == 0.0:
+                for j in range(dof):
+                    d_pose[k, i, j] = r[i, j]
+                continue
+            lx, ly, lz = c[15], c[16], c[17]
+            rx, ry, rz = r[i, 0], r[i, 1], r[i, 2]
+            if dof == 3:  # planar pose: (rx, ry, lever x r)
+                d_pose[k, i, 0], d_pose[k, i, 1] = rx, ry
+                d_pose[k, i, 2] = lx * ry - ly * rx
+            else:
+                d_pose[k, i, 0], d_pose[k, i, 1], d_pose[k, i, 2] = rx, ry, rz
+                d_pose[k, i, 3] = ly * rz - lz * ry
+                d_pose[k, i, 4] = lz * rx - lx * rz
+                d_pose[k, i, 5] = lx * ry - ly * rx
+
+
+@njit(cache=True)
+def sigma_min_diagonal(a, b):
+    """Smallest singular value of ``M = [b | diag(a)]`` (``n x (n+1)``): the square root of
+    the smallest eigenvalue of ``M M^T = diag(a^2) + b b^T``.
+
+    With ``d_j = a_j^2``, ``d_1`` the smallest, ``lambda = d_1 + mu`` and ``mu`` the root of
+    ``F(mu) = mu (1 + psi(mu)) - b_1^2``, ``psi(mu) = sum_{j != 1} b_j^2 / (d_j - d_1 - mu)``
+    in ``[0, delta)`` (``delta`` the next pole): ``F`` is increasing and convex there, so
+    Newton from the right of the root (safeguarded by bisection) converges monotonically, and
+    ``mu`` has high relative accuracy (no cancellation), like a bidiagonal SVD's.
+    """
+    n = len(a)
+    low = 0
+    for j in range(1, n):
+        if a[j] * a[j] < a[low] * a[low]:
+            low = j
+    d1 = a[low] * a[low]
+    z1 = b[low] * b[low]
+    delta = np.inf  # the next pole: an index with b_j != 0 (others are eigenvalues d_j)
+    cap = np.inf  # smallest eigenvalue offset from a deflated index (b_j = 0)
+    for j in range(n):
+        if j == low:
+            continue
+        dj = a[j] * a[j] - d1
+        if b[j] == 0.0:
+            cap = min(cap, dj)
+        else:
+            delta = min(delta, dj)
+    if z1 == 0.0 or delta == 0.0 or cap == 0.0:
+        return math.sqrt(d1)
+    lo, hi = 0.0, min(delta, cap)
+
+    def f_and_slope(mu):
+        psi, slope = 0.0, 0.0
+        for j in range(n):
+            if j != low and b[j] != 0.0:
+                gap = a[j] * a[j] - d1 - mu
+                if gap <= 0.0:  # at or past the pole: right of the root
+                    return np.inf, 1.0
+                term = b[j] * b[j] / gap
+                psi += term
+                slope += term / gap
+        return mu * (1.0 + psi) - z1, 1.0 + psi + mu * slope
+
+    psi0 = f_and_slope(0.0)[1] - 1.0
+    mu = z1 / (1.0 + psi0)  # F(mu) >= 0 here: right of the root, if below the pole
+    if not mu < hi:
+        mu = 0.5 * hi
+    for _ in range(200):
+        f, slope = f_and_slope(mu)
+        if f == 0.0:
+            break
+        if f > 0.0:
+            hi = mu
+        else:
+            lo = mu
+        step = mu - f / slope
+        nxt = step if lo < step < hi else 0.5 * (lo + hi)
+        if abs(nxt - mu) <= 1e-16 * mu or hi - lo <= 1e-16 * hi:
+            mu = nxt
+            break
+        mu = nxt
+    mu = min(mu, cap)
+    return math.sqrt(d1 + mu)

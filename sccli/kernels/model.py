@@ -10,9 +10,8 @@ per chain and the direction ``u`` describe ``eta``, ``j_s`` and ``D_theta phi``:
   ``eta_i = |r_i|^2 / 2 - m_i^2 / 2``, ``d_ii = -l_i u_i . (e_i x r_i)``;
 * prismatic: ``r_i = P_i - B_i``, ``eta_i = (|r_i|^2 - rho_i^2) / 2``, ``d_ii = -rho_i``;
 
-and ``j_s,i = r_i . u``. For the scale-free measures a row also holds the lever ``R a_i``
-(constant along the path) and the inverse of the platform's length ``L``: the row of
-``D_p phi`` on the weighted twist has the norm ``sqrt(|r_i|^2 + |R a_i x r_i|^2 / L^2)``.
+and ``j_s,i = r_i . u``. On a pose platform a row also holds the lever ``R a_i`` (constant
+along the path): the row of ``D_p phi`` on the twist is ``(r_i, R a_i x r_i)``.
 This module needs no compiler; :func:`model` returns None for whatever it does not cover.
 """
 
@@ -27,8 +26,8 @@ from sccli.core.paths import ConstantOrientation, Line, LinePosition, PosePath
 #: Columns of a chain row.
 OFFSET, ZERO, NORMAL, AXIS = slice(0, 3), slice(3, 6), slice(6, 9), slice(9, 12)
 LEVER = slice(15, 18)
-ARM, HALF_ROD2, PRISMATIC = 12, 13, 14
-WIDTH = 18
+ARM, HALF_ROD2, PRISMATIC, POSE = 12, 13, 14, 18
+WIDTH = 19
 
 
 @dataclass(frozen=True)
@@ -38,19 +37,20 @@ class Model:
     Attributes
     ----------
     chains : ndarray, shape (n, WIDTH)
-        One row per chain (columns :data:`OFFSET` ... :data:`LEVER`).
+        One row per chain (columns :data:`OFFSET` ... :data:`LEVER`; :data:`POSE` is 1 on a
+        pose platform).
     u : ndarray, shape (3,)
         Direction of the translation per unit ``s``.
-    inv_length : float
-        ``1 / L`` of a pose platform (0 for a point platform: no lever).
     scale : ndarray, shape (n,)
         Actuator length scales.
+    tangent : ndarray, shape (dof,)
+        The path's twist per unit ``s`` (constant).
     """
 
     chains: np.ndarray
     u: np.ndarray
-    inv_length: float
     scale: np.ndarray
+    tangent: np.ndarray
 
     @property
     def n(self) -> int:
@@ -118,11 +118,12 @@ def model(mechanism, path) -> Model | None:
     pose_platform = platform.orientation_size > 0
     if pose_platform:
         rows[:, LEVER] = _pad3(points - pose0[:dim])
+        rows[:, POSE] = 1.0
     fill(mechanism.legs, rows)
-    inv_length = 1.0 / float(platform.length) if pose_platform else 0.0
     u = _pad3(direction[:dim])
     scale = np.asarray(mechanism.actuator_scale, dtype=float)
-    return Model(rows, u, inv_length, scale)
+    tangent = np.asarray(path.tangent(0.0), dtype=float)
+    return Model(rows, u, scale, tangent)
 
 
 def _constant(b) -> np.ndarray:

@@ -11,7 +11,7 @@ import numpy as np
 
 from sccli.core import sc
 from sccli.curve.trace import MAX_NEWTON
-from sccli.kernels.model import LEVER, Model, model
+from sccli.kernels.model import Model, model
 
 
 class CompiledCurve:
@@ -59,16 +59,10 @@ def linearization(m: Model, mechanism, path, q) -> sc.Linearization:
     flat = np.ascontiguousarray(q.reshape(-1, q.shape[-1]))
     count, n = len(flat), m.n
     eta, js, d = np.empty((count, n)), np.empty((count, n)), np.empty((count, n))
-    r = np.empty((count, n, 3))
-    compiled.linearize(m.chains, m.u, flat, eta, js, d, r)
-    dim = mechanism.legs.dim
-    if mechanism.platform.orientation_size:
-        torque = np.cross(m.chains[:, LEVER], r)
-        d_pose = np.concatenate([r[..., :dim], torque[..., 2:] if dim == 2 else torque], -1)
-    else:
-        d_pose = r[..., :dim]
+    d_pose = np.empty((count, n, mechanism.platform.dof))
+    compiled.linearize(m.chains, m.u, flat, eta, js, d, d_pose)
     lead = q.shape[:-1]
-    tangent = np.broadcast_to(np.asarray(path.tangent(0.0), dtype=float), (*lead, d_pose.shape[-1]))
+    tangent = np.broadcast_to(m.tangent, (*lead, d_pose.shape[-1]))
     return sc.Linearization(
         q, eta.reshape(*lead, n), js.reshape(*lead, n), d.reshape(*lead, n),
         d_pose.reshape(*lead, n, -1), tangent, True, mechanism.twist_weights,
