@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from sccli.core import sc
 from sccli.kernels import policy
 
 #: Fewest points for which the compiled batch beats numpy's batched calls.
@@ -51,10 +52,13 @@ def _applies(lin) -> bool:
 
 
 def measures(lin):
-    """:func:`sccli.core.sc.measures` of a batched diagonal linearization, or None."""
-    if not _applies(lin):
+    """:func:`sccli.core.sc.measures` of a diagonal linearization (one point or a batch), or
+    None."""
+    if not (loaded() and lin.diagonal and lin.eta.ndim in (1, 2)):
         return None
-    from sccli.core import sc
+    if lin.eta.ndim == 1:
+        one = measures(_batch_of_one(lin))
+        return sc.Measures(one.theta[0], None, one.s_chain[0], one.s[0], one.nu[0])
     from sccli.kernels import compiled
 
     count, n = lin.eta.shape
@@ -71,6 +75,13 @@ def measures(lin):
         np.asarray(lin.actuator_scale, dtype=float), theta, s_chain, s, nu,
     )  # fmt: skip
     return sc.Measures(theta, None, s_chain, s, nu)
+
+
+def _batch_of_one(lin):
+    return sc.Linearization(
+        lin.q[None], lin.eta[None], lin.j_s[None], lin.d_theta[None], lin.d_pose[None],
+        np.asarray(lin.tangent)[None], True, lin.twist_weights, lin.actuator_scale,
+    )  # fmt: skip
 
 
 def rates(lin, b, gain, normalize: bool):
