@@ -390,33 +390,39 @@ def profiles(p, t, out):
 
 
 @njit(cache=True)
-def linearize(chains, u, q, eta, js, d, d_pose):
-    """:func:`point` at ``N`` points ``q (N, n+1)`` into ``eta, js, d (N, n)``, and the rows
-    of ``D_p phi`` on the twist into ``d_pose (N, n, dof)``: the rod vector ``r_i`` (its first
-    ``dof`` components on a point platform), ``(r_i, (R a_i) x r_i)`` on a pose platform
-    (planar: the z component of the cross product; :mod:`sccli.mechanisms.platforms`)."""
+def linearize_one(chains, u, q, eta, js, d, d_pose):
+    """:func:`point` at ``q (n+1,)`` into ``eta, js, d (n,)``, and the rows of ``D_p phi`` on
+    the twist into ``d_pose (n, dof)``: the rod vector ``r_i`` (its first ``dof`` components)
+    on a point platform, ``(r_i, (R a_i) x r_i)`` on a pose platform (planar: the z component
+    of the cross product; :mod:`sccli.mechanisms.platforms`)."""
     n = chains.shape[0]
-    dof = d_pose.shape[2]
+    dof = d_pose.shape[1]
     r = np.empty((n, 3))
+    point(chains, u, q[0], q[1:], eta, js, d)
+    rod(chains, u, q[0], q[1:], r)
+    for i in range(n):
+        c = chains[i]
+        if c[POSE] == 0.0:
+            for j in range(dof):
+                d_pose[i, j] = r[i, j]
+            continue
+        lx, ly, lz = c[15], c[16], c[17]
+        rx, ry, rz = r[i, 0], r[i, 1], r[i, 2]
+        if dof == 3:  # planar pose: (rx, ry, lever x r)
+            d_pose[i, 0], d_pose[i, 1] = rx, ry
+            d_pose[i, 2] = lx * ry - ly * rx
+        else:
+            d_pose[i, 0], d_pose[i, 1], d_pose[i, 2] = rx, ry, rz
+            d_pose[i, 3] = ly * rz - lz * ry
+            d_pose[i, 4] = lz * rx - lx * rz
+            d_pose[i, 5] = lx * ry - ly * rx
+
+
+@njit(cache=True)
+def linearize(chains, u, q, eta, js, d, d_pose):
+    """:func:`linearize_one` at ``N`` points ``q (N, n+1)``."""
     for k in range(q.shape[0]):
-        point(chains, u, q[k, 0], q[k, 1:], eta[k], js[k], d[k])
-        rod(chains, u, q[k, 0], q[k, 1:], r)
-        for i in range(n):
-            c = chains[i]
-            if c[POSE] == 0.0:
-                for j in range(dof):
-                    d_pose[k, i, j] = r[i, j]
-                continue
-            lx, ly, lz = c[15], c[16], c[17]
-            rx, ry, rz = r[i, 0], r[i, 1], r[i, 2]
-            if dof == 3:  # planar pose: (rx, ry, lever x r)
-                d_pose[k, i, 0], d_pose[k, i, 1] = rx, ry
-                d_pose[k, i, 2] = lx * ry - ly * rx
-            else:
-                d_pose[k, i, 0], d_pose[k, i, 1], d_pose[k, i, 2] = rx, ry, rz
-                d_pose[k, i, 3] = ly * rz - lz * ry
-                d_pose[k, i, 4] = lz * rx - lx * rz
-                d_pose[k, i, 5] = lx * ry - ly * rx
+        linearize_one(chains, u, q[k], eta[k], js[k], d[k], d_pose[k])
 
 
 @njit(cache=True)

@@ -45,12 +45,15 @@ class Model:
         Actuator length scales.
     tangent : ndarray, shape (dof,)
         The path's twist per unit ``s`` (constant).
+    weights : ndarray, shape (dof,)
+        The platform's twist weights.
     """
 
     chains: np.ndarray
     u: np.ndarray
     scale: np.ndarray
     tangent: np.ndarray
+    weights: np.ndarray
 
     @property
     def n(self) -> int:
@@ -123,7 +126,7 @@ def model(mechanism, path) -> Model | None:
     u = _pad3(direction[:dim])
     scale = np.asarray(mechanism.actuator_scale, dtype=float)
     tangent = np.asarray(path.tangent(0.0), dtype=float)
-    return Model(rows, u, scale, tangent)
+    return Model(rows, u, scale, tangent, np.asarray(mechanism.twist_weights, dtype=float))
 
 
 def _constant(b) -> np.ndarray:

@@ -30,7 +30,12 @@ def choice() -> str:
 
 
 def cached() -> bool:
-    """The compiled functions are in numba's on-disk cache (no compile on first call)."""
+    """The compiled functions are in numba's on-disk cache (no compile on first call): next to
+    the source, or under ``NUMBA_CACHE_DIR`` when that is set. Unsure means no (the policy
+    then assumes the compile cost, which only makes it keep numpy longer)."""
+    custom = os.environ.get("NUMBA_CACHE_DIR")
+    if custom:
+        return any(Path(custom).glob("**/compiled.*.nbi"))
     folder = Path(__file__).resolve().parent / "__pycache__"
     return any(folder.glob("compiled.*.nbi"))
 

@@ -56,17 +56,22 @@ def linearization(m: Model, mechanism, path, q) -> sc.Linearization:
     from sccli.kernels import compiled
 
     q = np.asarray(q, dtype=float)
+    n, w, scale = m.n, m.weights, m.scale
+    if q.ndim == 1:  # one point: no batch axes to build
+        eta, js, d = np.empty(n), np.empty(n), np.empty(n)
+        d_pose = np.empty((n, len(m.tangent)))
+        compiled.linearize_one(m.chains, m.u, q, eta, js, d, d_pose)
+        return sc.Linearization(q, eta, js, d, d_pose, m.tangent, True, w, scale)
     flat = np.ascontiguousarray(q.reshape(-1, q.shape[-1]))
-    count, n = len(flat), m.n
+    count = len(flat)
     eta, js, d = np.empty((count, n)), np.empty((count, n)), np.empty((count, n))
-    d_pose = np.empty((count, n, mechanism.platform.dof))
+    d_pose = np.empty((count, n, len(m.tangent)))
     compiled.linearize(m.chains, m.u, flat, eta, js, d, d_pose)
     lead = q.shape[:-1]
     tangent = np.broadcast_to(m.tangent, (*lead, d_pose.shape[-1]))
     return sc.Linearization(
         q, eta.reshape(*lead, n), js.reshape(*lead, n), d.reshape(*lead, n),
-        d_pose.reshape(*lead, n, -1), tangent, True, mechanism.twist_weights,
-        mechanism.actuator_scale,
+        d_pose.reshape(*lead, n, -1), tangent, True, w, scale,
     )  # fmt: skip
 
 
