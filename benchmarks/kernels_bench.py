@@ -71,10 +71,17 @@ def track_row(name, sets, what, now, target, runs=(3, 5)):
         return track(s.mechanism, s.path, s.q0, s.track_settings, *s.tolerances)
 
     with kernels("numpy"):
-        before = median_time(run, runs[0])[0]
+        before = median_time(run, runs[0])[0] if runs[0] else _once(run)
     with kernels("numba"):
         after = median_time(run, runs[1])[0]
     return {"what": what, "now": now, "target": target, "measured": _text(before, after)}
+
+
+def _once(fn) -> float:
+    """Seconds of one call (for the long numpy runs: no warm-up, one run)."""
+    t0 = time.perf_counter()
+    fn()
+    return time.perf_counter() - t0
 
 
 def classify_row():
@@ -138,10 +145,10 @@ def rows(full: bool = False) -> list[dict]:
         batch_row(10000 if full else 1000),
         track_row("five_bar_paper", ["run.duration=1400"],
                   "track compute, five-bar 1400 s (scp track row: compute part)", "56 s",
-                  "<= 4 s whole process", runs=(1, 3)),
+                  "<= 4 s whole process", runs=(0, 3)),
         track_row("hexa_paper", ["run.duration=100"],
                   "track compute, hexa_paper 100 s (scp track row: compute part)", "11.5 s",
-                  "<= 2 s whole process", runs=(1, 3)),
+                  "<= 2 s whole process", runs=(0, 3)),
     ]  # fmt: skip
 
 

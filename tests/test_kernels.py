@@ -202,12 +202,22 @@ def test_compiled_batches_equal_numpy(name, monkeypatch):
     np.testing.assert_array_equal(batched.profile_values(profile, t), [profile(x) for x in t])
 
 
-def test_jacobi_smallest_singular_value_at_rank_deficiency():
+def test_smallest_singular_value_of_the_scaled_jacobian_equals_lapacks():
+    """``sigma_min([b | diag(a)])`` by the secular equation, against numpy's SVD, also at
+    S3 (``a_k = b_k = 0``), S4 (two ``a_k = 0``), ties and widely spread scales."""
     rng = np.random.default_rng(3)
-    for n in range(2, 7):
-        a = rng.normal(size=(n + 1, n))
-        a[:, -1] = a[:, :-1] @ rng.normal(size=n - 1)  # rank n - 1
-        assert compiled.sigma_min(a.copy()) < 1e-14 * np.abs(a).max()
-        b = rng.normal(size=(n + 1, n))
-        expect = np.linalg.svd(b, compute_uv=False)[-1]
-        assert abs(compiled.sigma_min(b.copy()) - expect) <= 1e-14 * np.abs(b).max()
+    for trial in range(3000):
+        n = int(rng.integers(1, 7))
+        a = rng.normal(size=n) * 10.0 ** rng.uniform(-9, 0, n)
+        b = rng.normal(size=n) * 10.0 ** rng.uniform(-9, 0, n)
+        k = int(rng.integers(n))
+        if trial % 3 == 0:
+            a[k] = b[k] = 0.0  # a vanishing row: rank deficient
+        if trial % 5 == 0 and n > 1:
+            a[(k + 1) % n] = a[k] = 0.0
+        if trial % 7 == 0 and n > 1:
+            a[(k + 1) % n] = a[k]
+        m = np.concatenate([b[:, None], np.diag(a)], axis=1)
+        expect = np.linalg.svd(m, compute_uv=False)[-1]
+        got = compiled.sigma_min_diagonal(a, b)
+        assert abs(got - expect) <= 1e-15 * max(1.0, np.abs(m).max())

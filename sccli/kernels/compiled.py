@@ -48,20 +48,6 @@ def point(chains, u, s, theta, eta, js, d):
 
 
 @njit(cache=True)
-def rod(chains, u, s, theta, r):
-    """The rod vectors ``r_i`` (prismatic: the leg vectors), shape ``(n, 3)``, in place."""
-    for i in range(chains.shape[0]):
-        c = chains[i]
-        if c[PRISMATIC] != 0.0:
-            for k in range(3):
-                r[i, k] = c[k] + s * u[k]
-            continue
-        cs, sn = math.cos(theta[i]), math.sin(theta[i])
-        for k in range(3):
-            r[i, k] = c[k] + s * u[k] - c[ARM] * (cs * c[3 + k] + sn * c[6 + k])
-
-
-@njit(cache=True)
 def rate(eta, js, d, gain, b, normalize, work, out):
     """Eq. 19 for diagonal ``J_theta``: ``qdot`` into ``out`` (``min_norm_diagonal``).
 
@@ -307,43 +293,6 @@ def bordered_newton(chains, u, scale, x0, normal, length, xtol, eta_tol, iters):
 
 
 @njit(cache=True)
-def sigma_min(b):
-    """Smallest singular value of the ``(m, k)`` matrix ``b`` (``m >= k``; destroyed), by
-    one-sided Jacobi: columns are rotated until orthogonal, their norms are then the singular
-    values (accurate to about ``eps`` times the largest, as LAPACK's)."""
-    m, k = b.shape
-    for _ in range(60):
-        rotated = False
-        for p in range(k - 1):
-            for r in range(p + 1, k):
-                alpha, beta, gamma = 0.0, 0.0, 0.0
-                for i in range(m):
-                    alpha += b[i, p] * b[i, p]
-                    beta += b[i, r] * b[i, r]
-                    gamma += b[i, p] * b[i, r]
-                if gamma == 0.0 or abs(gamma) <= 1e-15 * math.sqrt(alpha * beta):
-                    continue
-                rotated = True
-                zeta = (beta - alpha) / (2.0 * gamma)
-                t = (1.0 if zeta >= 0 else -1.0) / (abs(zeta) + math.sqrt(1.0 + zeta * zeta))
-                c = 1.0 / math.sqrt(1.0 + t * t)
-                s = c * t
-                for i in range(m):
-                    x, y = b[i, p], b[i, r]
-                    b[i, p] = c * x - s * y
-                    b[i, r] = s * x + c * y
-        if not rotated:
-            break
-    low = np.inf
-    for p in range(k):
-        total = 0.0
-        for i in range(m):
-            total += b[i, p] * b[i, p]
-        low = min(low, math.sqrt(total))
-    return low
-
-
-@njit(cache=True)
 def measures_diagonal(d_pose, tangent, j_s, d_theta, w, scale, theta, s_chain, s, nu):
     """The scale-free measures of :func:`sccli.core.sc.measures` for diagonal ``J_theta`` at
     ``N`` points, into ``theta, s_chain (N, n)`` and ``s, nu (N,)``."""
@@ -391,23 +340,39 @@ def profiles(p, t, out):
 
 @njit(cache=True)
 def linearize_one(chains, u, q, eta, js, d, d_pose):
-    """:func:`point` at ``q (n+1,)`` into ``eta, js, d (n,)``, and the rows of ``D_p phi`` on
+    """:func:`point` at ``q (n+1,)`` into ``eta, js, d (n,)`` (the same formulas, sharing the
+    rod vectors), and the rows of ``D_p phi`` on
     the twist into ``d_pose (n, dof)``: the rod vector ``r_i`` (its first ``dof`` components)
     on a point platform, ``(r_i, (R a_i) x r_i)`` on a pose platform (planar: the z component
     of the cross product; :mod:`sccli.mechanisms.platforms`)."""
-    n = chains.shape[0]
     dof = d_pose.shape[1]
-    r = np.empty((n, 3))
-    point(chains, u, q[0], q[1:], eta, js, d)
-    rod(chains, u, q[0], q[1:], r)
-    for i in range(n):
+    s = q[0]
+    for i in range(chains.shape[0]):
         c = chains[i]
+        th = q[1 + i]
+        if c[PRISMATIC] != 0.0:
+            rx, ry, rz = c[0] + s * u[0], c[1] + s * u[1], c[2] + s * u[2]
+            eta[i] = 0.5 * (rx * rx + ry * ry + rz * rz - th * th)
+            d[i] = -th
+        else:
+            cs, sn = math.cos(th), math.sin(th)
+            ex, ey, ez = cs * c[3] + sn * c[6], cs * c[4] + sn * c[7], cs * c[5] + sn * c[8]
+            arm = c[ARM]
+            rx = c[0] + s * u[0] - arm * ex
+            ry = c[1] + s * u[1] - arm * ey
+            rz = c[2] + s * u[2] - arm * ez
+            eta[i] = 0.5 * (rx * rx + ry * ry + rz * rz) - c[HALF_ROD2]
+            cx, cy, cz = ey * rz - ez * ry, ez * rx - ex * rz, ex * ry - ey * rx
+            d[i] = -arm * (c[9] * cx + c[10] * cy + c[11] * cz)
+        js[i] = rx * u[0] + ry * u[1] + rz * u[2]
         if c[POSE] == 0.0:
-            for j in range(dof):
-                d_pose[i, j] = r[i, j]
+            d_pose[i, 0] = rx
+            if dof > 1:
+                d_pose[i, 1] = ry
+            if dof > 2:
+                d_pose[i, 2] = rz
             continue
         lx, ly, lz = c[15], c[16], c[17]
-        rx, ry, rz = r[i, 0], r[i, 1], r[i, 2]
         if dof == 3:  # planar pose: (rx, ry, lever x r)
             d_pose[i, 0], d_pose[i, 1] = rx, ry
             d_pose[i, 2] = lx * ry - ly * rx
