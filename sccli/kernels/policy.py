@@ -10,10 +10,15 @@ from pathlib import Path
 
 #: Environment variable that forces the choice: ``numpy``, ``numba`` or ``auto``.
 ENV = "SCCLI_KERNELS"
-#: Seconds a process pays to import numba and load cached machine code (measured, warm).
-LOAD_COST = 0.5
-#: Seconds the first-ever compile of the track kernels costs (measured, cold cache).
-COMPILE_COST = 8.0
+#: The numpy seconds above which a process with a warm cache wins by loading numba. Loading
+#: costs about 0.9 s (0.4 s import, 0.5 s first cached call, on a quiet 2-core machine), but
+#: the compiled run also skips the numpy post-processing; the measured break-even is a
+#: five-bar track of about 11 s (22,000 chain-steps, ``benchmarks/kernels_bench.py
+#: --break-even``), i.e. 0.33 s of estimated numpy RK4 time.
+LOAD_COST = 0.33
+#: The same with an empty cache: compiling every kernel once costs 30 s on the loaded 2-core
+#: machine (load average 5), about 15 s quiet; later processes load the cache.
+COMPILE_COST = 15.0
 #: Once numba is loaded in the process, work above this (s) runs compiled (call overhead).
 LOADED_COST = 1e-3
 
@@ -33,11 +38,11 @@ def cached() -> bool:
     """The compiled functions are in numba's on-disk cache (no compile on first call): next to
     the source, or under ``NUMBA_CACHE_DIR`` when that is set. Unsure means no (the policy
     then assumes the compile cost, which only makes it keep numpy longer)."""
+    index = f"compiled.*.py{sys.version_info.major}{sys.version_info.minor}.nbi"
     custom = os.environ.get("NUMBA_CACHE_DIR")
     if custom:
-        return any(Path(custom).glob("**/compiled.*.nbi"))
-    folder = Path(__file__).resolve().parent / "__pycache__"
-    return any(folder.glob("compiled.*.nbi"))
+        return any(Path(custom).glob(f"**/{index}"))
+    return any((Path(__file__).resolve().parent / "__pycache__").glob(index))
 
 
 def use_compiled(numpy_seconds: float) -> bool:
