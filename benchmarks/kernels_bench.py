@@ -54,12 +54,6 @@ def _ms(x: float) -> str:
     return f"{x * 1e3:.1f} ms" if x < 1 else f"{x:.2f} s"
 
 
-def _pair(fn_numpy, fn_compiled, runs_numpy=3, runs_compiled=5):
-    before = median_time(fn_numpy, runs_numpy)[0]
-    after = median_time(fn_compiled, runs_compiled)[0]
-    return before, after
-
-
 def _text(before, after):
     return f"{_ms(after)} (numpy path {_ms(before)} in this run: {before / after:.0f}x)"
 
@@ -84,15 +78,19 @@ def _once(fn) -> float:
     return time.perf_counter() - t0
 
 
-def classify_row():
+def classify_row(runs=(3, 5)):
     out = []
     for name in ("five_bar_paper", "hexa_paper"):
         s = load_scenario(name)
         st = Settings(**s.classify_options)
-        before, after = _pair(
-            lambda s=s, st=st: classify(s.mechanism, s.path, s.q0, st, compiled=False),
-            lambda s=s, st=st: classify(s.mechanism, s.path, s.q0, st, compiled=True),
-        )
+        with kernels("numpy"):
+            before = median_time(
+                lambda s=s, st=st: classify(s.mechanism, s.path, s.q0, st, compiled=False), runs[0]
+            )[0]
+        with kernels("numba"):
+            after = median_time(
+                lambda s=s, st=st: classify(s.mechanism, s.path, s.q0, st, compiled=True), runs[1]
+            )[0]
         out.append(_text(before, after))
     return {
         "what": "classify compute, five_bar_paper / hexa_paper (warm)",
@@ -135,20 +133,28 @@ def batch_row(lines: int = 1000, numpy_lines: int = 100):
     }
 
 
-def rows(full: bool = False) -> list[dict]:
-    """The compute rows of issue 12's table (before/after in this run)."""
+def rows(full: bool = False, quick: bool = False) -> list[dict]:
+    """The compute rows of issue 12's table (before/after in this run).
+
+    ``full``: the batch row on all 10,000 lines (else 1,000, scaled); ``quick`` (a smoke test of
+    the runner): fewer runs, the long runs ten times shorter, the batch on 100 lines.
+    """
+    runs = (1, 1) if quick else (3, 5)
+    short = 10 if quick else 1
+    lines = 100 if quick else 10000 if full else 1000
     return [
         track_row("five_bar_paper", [], "track compute, five-bar 14 s at 1 kHz (warm)",
-                  "0.38 s", "<= 10 ms"),
-        track_row("hexa_paper", [], "track compute, hexa_paper 10 s (warm)", "0.9 s", "<= 30 ms"),
-        classify_row(),
-        batch_row(10000 if full else 1000),
-        track_row("five_bar_paper", ["run.duration=1400"],
-                  "track compute, five-bar 1400 s (scp track row: compute part)", "56 s",
-                  "<= 4 s whole process", runs=(0, 3)),
-        track_row("hexa_paper", ["run.duration=100"],
-                  "track compute, hexa_paper 100 s (scp track row: compute part)", "11.5 s",
-                  "<= 2 s whole process", runs=(0, 3)),
+                  "0.38 s", "<= 10 ms", runs),
+        track_row("hexa_paper", [], "track compute, hexa_paper 10 s (warm)", "0.9 s", "<= 30 ms",
+                  runs),
+        classify_row(runs),
+        batch_row(lines, 10 if quick else 100),
+        track_row("five_bar_paper", [f"run.duration={1400 / short:g}"],
+                  f"track compute, five-bar {1400 / short:g} s (scp track row: compute part)",
+                  "56 s", "<= 4 s whole process", (0, 1 if quick else 3)),
+        track_row("hexa_paper", [f"run.duration={100 / short:g}"],
+                  f"track compute, hexa_paper {100 / short:g} s (scp track row: compute part)",
+                  "11.5 s", "<= 2 s whole process", (0, 1 if quick else 3)),
     ]  # fmt: skip
 
 
