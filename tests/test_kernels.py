@@ -221,3 +221,29 @@ def test_smallest_singular_value_of_the_scaled_jacobian_equals_lapacks():
         expect = np.linalg.svd(m, compute_uv=False)[-1]
         got = compiled.sigma_min_diagonal(a, b)
         assert abs(got - expect) <= 1e-15 * max(1.0, np.abs(m).max())
+
+
+@pytest.mark.parametrize("chunk", [1, 2, 7, 4096])
+def test_compiled_chunks_are_the_whole_run(chunk, monkeypatch):
+    """Chunks are consecutive, do not overlap, start with q0, and join to the float loop's
+    samples, also for a run that stops at the end of the path mid-chunk."""
+    from sccli.kernels.integrate import compiled_rk4_chunks
+    from sccli.motion.controller import sc_field
+    from sccli.motion.integrate import rk4
+    from sccli.motion.kernels import point_kernel
+    from sccli.motion.track import _range_stop
+
+    monkeypatch.setenv("SCCLI_KERNELS", "numba")
+    s = scenario("rpr3_line")
+    run = s.track_settings
+    stop = _range_stop(s.path)
+    chunks = compiled_rk4_chunks(s.mechanism, s.path, s.q0, run, stop, chunk=chunk)
+    parts = list(chunks)
+    assert all(len(t) <= chunk for t, _ in parts)
+    t = np.concatenate([p[0] for p in parts])
+    q = np.concatenate([p[1] for p in parts])
+    field = sc_field(point_kernel(s.mechanism, s.path), run.b, run.gain, run.normalize, True)
+    ref = rk4(field, s.q0, run.duration, run.rate, stop)
+    assert (chunks.status, chunks.message) == (ref.status, ref.message) and ref.status == "stopped"
+    np.testing.assert_array_equal(t, ref.t)
+    np.testing.assert_allclose(q, ref.q, rtol=0, atol=AGREE)

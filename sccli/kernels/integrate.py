@@ -41,18 +41,20 @@ class CompiledChunks:
         gain = np.array([float(g) for g in run.gain])
         state = np.array([float(x) for x in q0])
         k = 0
-        yield np.zeros(1), state[None].copy()
-        while k < n_steps:
-            buf = np.empty((min(chunk, n_steps - k) + 1, len(state)))
+        first = 0  # the first chunk also holds q0 (its row 0)
+        while True:
+            buf = np.empty((min(chunk - 1 + first, n_steps - k) + 1, len(state)))
             buf[0] = state
             j, code = compiled.rk4(m.chains, m.u, gain, prof, run.normalize, lo, hi, h, k, buf)
-            if j:
-                yield h * np.arange(k + 1, k + j + 1), buf[1 : j + 1]
-            k, state = k + j, buf[j]
+            if j or not first:
+                yield h * np.arange(k + first, k + j + 1), buf[first : j + 1]
+            k, state, first = k + j, buf[j].copy(), 1
             if progress is not None:
                 progress(k / n_steps)
             if code != compiled.OK:
                 self._fail(code, k, h, state, stop)
+                break
+            if k >= n_steps:
                 break
         if progress is not None:
             progress(1.0)
