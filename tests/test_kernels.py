@@ -255,3 +255,24 @@ def test_compiled_chunks_are_the_whole_run(chunk, monkeypatch):
     assert (chunks.status, chunks.message) == (ref.status, ref.message) and ref.status == "stopped"
     np.testing.assert_array_equal(t, ref.t)
     np.testing.assert_allclose(q, ref.q, rtol=0, atol=AGREE)
+
+
+def test_platform_measures_of_any_shape_equal_lapacks():
+    """p (Jacobi) and p_det (LU) against numpy's SVD and det, square and not, rank deficient
+    and with a non-finite entry (NaN, as sc.platform_measures gives)."""
+    rng = np.random.default_rng(5)
+    for n, dof in [(2, 2), (3, 3), (6, 6), (2, 3), (3, 6), (4, 3)]:
+        a = rng.normal(size=(50, n, dof))
+        a[1, :, -1] = a[1, :, 0]  # rank deficient
+        a[2, 0, 0] = np.inf
+        p, p_det = np.empty(50), np.empty(50)
+        compiled.platform(a, p, p_det)
+        good = np.isfinite(a).all(axis=(1, 2))
+        np.testing.assert_allclose(
+            p[good], np.linalg.svd(a[good], compute_uv=False)[:, -1], rtol=0, atol=1e-14
+        )
+        assert np.isnan(p[~good]).all() and np.isnan(p_det[~good]).all()
+        if n == dof:
+            np.testing.assert_allclose(p_det[good], np.linalg.det(a[good]), rtol=1e-12, atol=1e-14)
+        else:
+            assert np.isnan(p_det).all()

@@ -75,8 +75,10 @@ def measures(lin):
         np.ascontiguousarray(lin.d_theta), np.asarray(lin.twist_weights, dtype=float),
         np.asarray(lin.actuator_scale, dtype=float), theta, s_chain, s, nu,
     )  # fmt: skip
-    # the platform measures (an SVD of D_p phi, no structure to exploit) stay numpy's
-    return sc.Measures(theta, None, s_chain, s, nu, *sc.platform_measures(lin))
+    p, p_det = np.empty(count), np.empty(count)
+    dp_hat = np.ascontiguousarray(sc.platform_matrix(lin), dtype=float)
+    compiled.platform(dp_hat, p, p_det)
+    return sc.Measures(theta, None, s_chain, s, nu, p, p_det)
 
 
 def _batch_of_one(lin):

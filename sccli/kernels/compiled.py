@@ -454,3 +454,81 @@ def sigma_min_diagonal(a, b):
         mu = nxt
     mu = min(mu, cap)
     return math.sqrt(d1 + mu)
+
+
+@njit(cache=True)
+def sigma_min(b):
+    """Smallest singular value of the ``(m, k)`` matrix ``b`` (``m >= k``; destroyed), by
+    one-sided Jacobi: columns are rotated until orthogonal, their norms are then the singular
+    values (accurate to about ``eps`` times the largest, as LAPACK's)."""
+    m, k = b.shape
+    for _ in range(60):
+        rotated = False
+        for p in range(k - 1):
+            for r in range(p + 1, k):
+                alpha, beta, gamma = 0.0, 0.0, 0.0
+                for i in range(m):
+                    alpha += b[i, p] * b[i, p]
+                    beta += b[i, r] * b[i, r]
+                    gamma += b[i, p] * b[i, r]
+                if gamma == 0.0 or abs(gamma) <= 1e-15 * math.sqrt(alpha * beta):
+                    continue
+                rotated = True
+                zeta = (beta - alpha) / (2.0 * gamma)
+                t = (1.0 if zeta >= 0 else -1.0) / (abs(zeta) + math.sqrt(1.0 + zeta * zeta))
+                c = 1.0 / math.sqrt(1.0 + t * t)
+                s = c * t
+                for i in range(m):
+                    x, y = b[i, p], b[i, r]
+                    b[i, p] = c * x - s * y
+                    b[i, r] = s * x + c * y
+        if not rotated:
+            break
+    low = np.inf
+    for p in range(k):
+        total = 0.0
+        for i in range(m):
+            total += b[i, p] * b[i, p]
+        low = min(low, math.sqrt(total))
+    return low
+
+
+@njit(cache=True)
+def determinant(a):
+    """``det a`` by Gaussian elimination with partial pivoting (as LAPACK ``getrf``)."""
+    a = a.copy()
+    m = a.shape[0]
+    det = 1.0
+    for c in range(m):
+        p = c
+        for r in range(c + 1, m):
+            if abs(a[r, c]) > abs(a[p, c]):
+                p = r
+        if a[p, c] == 0.0:
+            return 0.0
+        if p != c:
+            for k in range(m):
+                a[c, k], a[p, k] = a[p, k], a[c, k]
+            det = -det
+        det *= a[c, c]
+        for r in range(c + 1, m):
+            f = a[r, c] / a[c, c]
+            for k in range(c, m):
+                a[r, k] -= f * a[c, k]
+    return det
+
+
+@njit(cache=True)
+def platform(dp_hat, p, p_det):
+    """The platform measures of :func:`sccli.core.sc.platform_measures` at ``N`` points from
+    ``dp_hat (N, n, dof)``: ``p`` the smallest singular value, ``p_det`` the determinant when
+    square; NaN where an entry is not finite (and ``p_det`` NaN unless ``n = dof``)."""
+    count, n, dof = dp_hat.shape
+    for k in range(count):
+        a = dp_hat[k]
+        p[k], p_det[k] = np.nan, np.nan
+        if not np.isfinite(a).all():
+            continue
+        p[k] = sigma_min(a.copy() if n >= dof else a.T.copy())
+        if n == dof:
+            p_det[k] = determinant(a)
