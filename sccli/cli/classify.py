@@ -7,6 +7,7 @@ from typing import Annotated
 
 import typer
 
+from sccli.check.gates import fail_tokens, matches
 from sccli.cli.common import (
     EXIT_CHECK,
     EXIT_COMPUTE,
@@ -14,20 +15,23 @@ from sccli.cli.common import (
     PlotOption,
     ScenarioArg,
     SetOption,
+    check_format,
     check_plot_format,
+    default_folder,
     echo_raw,
     err,
     fail,
+    format_option,
     out,
     output_dir,
+    quiet_option,
+    titled,
     user_errors,
+    verbose_option,
+    wrote,
 )
 from sccli.spec import SpecError, load_scenario
-from sccli.spec.fields import Field
 
-FORMATS = ("table", "json", "csv")
-#: Tokens accepted by --fail-on: kinds, relations, and their near- variants.
-FAIL_TOKENS = ("S1", "S2", "S3", "S4", "P", "A", "B")
 _CLI = "command line"
 
 
@@ -57,13 +61,12 @@ def classify(
             "output link's travel along the path and each arm tip's travel on its arc.",
         ),
     ] = None,
-    fmt: Annotated[
-        str, typer.Option("--format", "-f", help="Output format: table, json or csv.")
-    ] = "table",
+    fmt: Annotated[str, format_option()] = "table",
     out_dir: Annotated[
         Path,
         typer.Option(
             "--out",
+            "-o",
             metavar="DIR",
             help="Also write DIR/events.csv and DIR/classify.json (and, with --plot, the figures).",
         ),
@@ -78,7 +81,10 @@ def classify(
             "e.g. near-S2, near-P.",
         ),
     ] = "",
-    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="Print only the summary.")] = False,
+    quiet: Annotated[bool, quiet_option()] = False,
+    verbose: Annotated[
+        bool, verbose_option("Also print each event's test and its scale-free measures.")
+    ] = False,
     branches: Annotated[
         bool,
         typer.Option(
@@ -97,26 +103,31 @@ def classify(
     plot_format: PlotFormatOption = "png",
     sets: SetOption = None,
 ) -> None:
-    """List every singularity along the path-induced curve: kind, velocity relation, place."""
-    from sccli.curve.classify import Settings
-    from sccli.curve.classify import classify as run
+    """Every singularity along the path: kind, relation and place.
+
+    Traces the curve eta(q) = 0 that the path induces in (s, theta) space, from the start
+    until it closes, leaves path.s_range, stalls at a Type B point or reaches --max-arc, and
+    locates and classifies every event on it (S1-S4, near-events between --tol and
+    --near-tol).
+    """
+    from sccli.api import classify_settings, run_classify
     from sccli.report import events as report
     from sccli.report.files import to_json, write_set
 
     with user_errors():
-        if fmt not in FORMATS:
-            raise SpecError(f"--format: expected one of {', '.join(FORMATS)}, got {fmt!r}")
-        wanted = _fail_tokens(fail_on)
+        check_format(fmt)
+        wanted = fail_tokens(fail_on)
         plot_format = check_plot_format(plot_format, plot)
         sc_ = load_scenario(scenario, sets or [])
-        settings = Settings(**_settings(sc_, direction, tol, near_tol, max_arc))
+        settings = classify_settings(sc_, _CLI, "--", direction=direction, tol=tol,
+                                     near_tol=near_tol, max_arc=max_arc)  # fmt: skip
         if max_points < 1:
             raise SpecError(f"--max-branch-points: expected a positive integer, got {max_points}")
-        folder = Path(out_dir) if out_dir is not None else Path("scp-out") / sc_.name
+        folder = Path(out_dir) if out_dir is not None else default_folder(sc_.name)
         if out_dir is not None or plot:
             output_dir(folder)
-    result = run(sc_.mechanism, sc_.path, sc_.q0, settings)
-    data = report.document(result, sc_.name, sc_.mechanism.name, sc_.path.describe())
+    found = run_classify(sc_, settings)
+    result, data = found.result, found.to_dict()
     graph = None
     if branches:
         from sccli.branches.graph import branch_graph
@@ -124,15 +135,17 @@ def classify(
 
         graph = branch_graph(sc_.mechanism, sc_.path, result, settings, max_points)
         data = add_to_document(data, graph)
+    written = []
     if out_dir is not None:
-        write_set({folder / "events.csv": report.events_csv(result),
-                   folder / "classify.json": to_json(data)})  # fmt: skip
+        files = {folder / "events.csv": report.events_csv(result),
+                 folder / "classify.json": to_json(data)}  # fmt: skip
+        write_set(files)
+        written += list(files)
     if plot:
         from sccli.report.figures_classify import plot_classify
 
         figures = plot_classify(sc_.mechanism, sc_.path, result, folder, plot_format, graph)
-        if fmt == "table" and not quiet:
-            out.print(f"wrote {', '.join(str(f.path) for f in figures.values())}", soft_wrap=True)
+        written += [f.path for f in figures.values()]
     summary = report.summary_line(result)
     if quiet:
         out.print(summary, soft_wrap=True)
@@ -141,60 +154,28 @@ def classify(
     elif fmt == "csv":
         out.file.write(report.events_csv(result))
     else:
-        title = f"{sc_.name}: singularities along the path ({sc_.mechanism.name})"
-        out.print(f"{sc_.path.describe()}; {result.start_note}", soft_wrap=True)
+        title = f"{titled(sc_)}: singularities along the path"
+        out.print(f"{sc_.path.describe()}; {result.start_note}", markup=False)
         out.print(report.render_table(result, title, out.width))
-        out.print(summary, soft_wrap=True)
+        if verbose:
+            for i, e in enumerate(result.events, start=1):
+                values = ", ".join(f"{k} {v:.3g}" for k, v in e.measures.items())
+                out.print(f"{i:>3}. {e.label} found by {e.test}; measures {values}", markup=False)
+        out.print(summary, markup=False)
         if graph is not None:
             from sccli.report.branches import render_edges, render_points
 
             out.print(render_points(graph, out.width))
             out.print(render_edges(graph, out.width))
-            out.print(f"Branch graph {graph.status}: {graph.message}", soft_wrap=True)
+            out.print(f"Branch graph {graph.status}: {graph.message}", markup=False)
+    if written and not quiet:
+        wrote(written)
     if graph is not None and graph.status == "failed":
         fail(EXIT_COMPUTE, f"the branch graph could not be completed: {graph.message}")
     if not result.success:
         fail(EXIT_COMPUTE, f"the trace could not be completed: {result.message}")
-    hits = [e for e in result.events if _matches(e, wanted)]
+    hits = [e for e in result.events if matches(e, wanted)]
     if hits:
         labels = ", ".join(sorted({e.label for e in hits}))
         err.print(f"--fail-on {fail_on}: found {len(hits)} event(s): {labels}", soft_wrap=True)
         raise typer.Exit(EXIT_CHECK)
-
-
-def _fail_tokens(text: str) -> set[str]:
-    """``"S3,S4,near-S2"`` -> ``{"S3", "S4", "near-S2"}``; unknown tokens are usage errors."""
-    tokens = set()
-    for raw in filter(None, (t.strip() for t in text.replace(" ", ",").split(","))):
-        near = raw.lower().startswith("near-")
-        base = raw[5:].upper() if near else raw.upper()
-        if base not in FAIL_TOKENS:
-            raise SpecError(
-                f"--fail-on: unknown kind {raw!r}; expected S1, S2, S3, S4, P, A or B,"
-                " optionally as near-S2 etc."
-            )
-        tokens.add(f"near-{base}" if near else base)
-    return tokens
-
-
-def _matches(event, wanted: set[str]) -> bool:
-    prefix = "near-" if event.near else ""
-    return f"{prefix}{event.kind}" in wanted or f"{prefix}{event.relation}" in wanted
-
-
-def _settings(sc_, direction: str, tol, near_tol, max_arc) -> dict:
-    """The scenario's ``classify:`` block, overridden by the command-line options."""
-    from sccli.spec.classify import direction as read_direction
-
-    values = dict(sc_.classify_options)
-    if direction:
-        values["direction"] = read_direction(Field(direction, "--direction", _CLI))
-    for name, value in (("--tol", tol), ("--near-tol", near_tol), ("--max-arc", max_arc)):
-        if value is not None:
-            values[name[2:].replace("-", "_")] = Field(value, name, _CLI).positive()
-    if values["near_tol"] < values["tol"]:
-        raise SpecError(
-            f"{_CLI}: --near-tol: near_tol ({values['near_tol']:g}) must not be below"
-            f" tol ({values['tol']:g})"
-        )
-    return values
