@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import inspect
 import shlex
+import subprocess
+import sys
 
 import pytest
 import typer
@@ -70,6 +72,9 @@ def test_summaries_fit_on_one_line_at_80_columns():
 def test_shell_completion_is_offered():
     text = help_text([], 120)
     assert "--install-completion" in text and "--show-completion" in text
-    result = runner.invoke(app, ["--show-completion", "bash"], prog_name="scp")
-    assert result.exit_code == 0
+    # in a fresh process: typer's completion reads the environment (shell, program name),
+    # which other in-process tests may leave altered
+    result = subprocess.run([sys.executable, "-m", "sccli", "--show-completion", "bash"],
+                            capture_output=True, text=True, timeout=60)  # fmt: skip
+    assert result.returncode == 0, result.stderr
     assert "_SCP_COMPLETE=complete_bash" in result.stdout
