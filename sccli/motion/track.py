@@ -26,6 +26,8 @@ from sccli.core import sc
 from sccli.core.text import vector
 from sccli.curve.events import polish_type_b
 from sccli.curve.trace import Curve
+from sccli.kernels.batched import profile_values
+from sccli.kernels.integrate import compiled_rk4
 from sccli.motion.controller import sc_field, sc_rate
 from sccli.motion.integrate import INTEGRATORS
 from sccli.motion.kernels import point_kernel
@@ -214,18 +216,21 @@ def track(mechanism, path, q0, run, tol=sc.TOL, near_tol=sc.NEAR_TOL, progress=N
         Classification tolerances for the events (see :mod:`sccli.core.sc`).
     progress : callable(fraction) or None
     fast : bool
-        Use a float kernel from :data:`sccli.motion.kernels.KERNELS` when one fits.
+        Use the compiled RK4 of :mod:`sccli.kernels` where it covers the mechanism and wins,
+        else a float kernel from :data:`sccli.motion.kernels.KERNELS` when one fits.
 
     Returns
     -------
     TrackResult
     """
-    kernel = point_kernel(mechanism, path, fast)
-    f = sc_field(kernel, run.b, run.gain, run.normalize, mechanism.diagonal)
+    kernel = point_kernel(mechanism, path, fast)  # also what a branch passage resumes with
     integrate = INTEGRATORS[run.integrator]
-    sol = integrate(
-        f, q0, run.duration, run.rate, _range_stop(path), progress, rtol=run.rtol, atol=run.atol
-    )
+    sol = compiled_rk4(mechanism, path, q0, run, _range_stop(path), progress) if fast else None
+    if sol is None:
+        f = sc_field(kernel, run.b, run.gain, run.normalize, mechanism.diagonal)
+        sol = integrate(
+            f, q0, run.duration, run.rate, _range_stop(path), progress, rtol=run.rtol, atol=run.atol
+        )
     # "stopped" is the s_range stop: the path ends there, which ends the run normally
     status = {"completed": "completed", "stopped": "path_end"}.get(sol.status, "failed")
     t, q, message = sol.t, sol.q, sol.message
@@ -254,7 +259,10 @@ def track(mechanism, path, q0, run, tol=sc.TOL, near_tol=sc.NEAR_TOL, progress=N
             f" s = {stall.q[0]:.6g}, theta = {vector(stall.q[1:])}, approached by"
             f" t = {t[-1]:.6g} s: nu -> 0, qdot = b nu has a stationary point"
         ) + (f"; {note}" if note else "")
-    b = np.array([run.b(float(x)) for x in t]) * sign
+    b = profile_values(run.b, t)
+    if b is None:
+        b = np.array([run.b(float(x)) for x in t])
+    b = b * sign
     qdot = _record_rate(lin, b, run.gain, run.normalize)
     events = find_passages(mechanism, path, t, q, qdot, tol, near_tol)
     if passages:  # a branch passage is one step, not motion: what interpolation sees inside
@@ -357,4 +365,5 @@ def _range_stop(path):
             return f"s = {q[0]:.6g} left the path's s_range [{lo:g}, {hi:g}] at t = {t:.6g} s"
         return None
 
+    stop.bounds = (lo, hi)
     return stop

@@ -1,0 +1,119 @@
+"""Compiled versions of the numpy evaluations of a run (linearize, measures, rates, ``b``).
+
+Used only when numba is already loaded in the process (a run or batch that paid for it), not
+forbidden (``SCCLI_KERNELS=numpy``) and, for batches, the batch is large; each returns None when
+it does not apply, and the caller keeps numpy.
+The numbers equal numpy's to about ``1e-15`` (tests hold them to 1e-12).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from sccli.core import sc
+from sccli.kernels import policy
+
+#: Fewest points for which the compiled batch beats numpy's batched calls.
+MIN_POINTS = 64
+#: Models of the last mechanisms and paths linearized, by identity (kept alive with them).
+_MODELS: dict = {}
+
+
+def _model(mechanism, path):
+    from sccli.kernels.model import model
+
+    key = (id(mechanism), id(path))
+    if key not in _MODELS:
+        if len(_MODELS) > 64:
+            _MODELS.clear()
+        _MODELS[key] = (mechanism, path, model(mechanism, path))
+    return _MODELS[key][2]
+
+
+def linearize(mechanism, path, q):
+    """:func:`sccli.core.sc.linearize` on the compiled kernels, or None (not loaded, or
+    a mechanism or path they do not cover)."""
+    if not loaded():
+        return None
+    m = _model(mechanism, path)
+    if m is None:
+        return None
+    from sccli.kernels.trace import linearization
+
+    return linearization(m, mechanism, path, q)
+
+
+def loaded() -> bool:
+    return policy.loaded() and policy.choice() != "numpy"
+
+
+def _applies(lin) -> bool:
+    return loaded() and lin.diagonal and lin.eta.ndim == 2 and len(lin.eta) >= MIN_POINTS
+
+
+def measures(lin):
+    """:func:`sccli.core.sc.measures` of a diagonal linearization (one point or a batch), or
+    None."""
+    if not (loaded() and lin.diagonal and lin.eta.ndim in (1, 2)):
+        return None
+    if lin.eta.ndim == 1:
+        one = measures(_batch_of_one(lin))
+        return sc.Measures(one.theta[0], None, one.s_chain[0], one.s[0], one.nu[0],
+                           one.p[0], one.p_det[0])  # fmt: skip
+    from sccli.kernels import compiled
+
+    count, n = lin.eta.shape
+    theta, s_chain, s, nu = (
+        np.empty((count, n)),
+        np.empty((count, n)),
+        np.empty(count),
+        np.empty(count),
+    )
+    tangent = np.ascontiguousarray(np.broadcast_to(lin.tangent, (count, lin.d_pose.shape[-1])))
+    compiled.measures_diagonal(
+        np.ascontiguousarray(lin.d_pose, dtype=float), tangent, np.ascontiguousarray(lin.j_s),
+        np.ascontiguousarray(lin.d_theta), np.asarray(lin.twist_weights, dtype=float),
+        np.asarray(lin.actuator_scale, dtype=float), theta, s_chain, s, nu,
+    )  # fmt: skip
+    p, p_det = np.empty(count), np.empty(count)
+    dp_hat = np.ascontiguousarray(sc.platform_matrix(lin), dtype=float)
+    compiled.platform(dp_hat, p, p_det)
+    return sc.Measures(theta, None, s_chain, s, nu, p, p_det)
+
+
+def _batch_of_one(lin):
+    return sc.Linearization(
+        lin.q[None], lin.eta[None], lin.j_s[None], lin.d_theta[None], lin.d_pose[None],
+        np.asarray(lin.tangent)[None], True, lin.twist_weights, lin.actuator_scale,
+    )  # fmt: skip
+
+
+def rates(lin, b, gain, normalize: bool):
+    """:func:`sccli.motion.controller.sc_rate` at batched points (diagonal), or None."""
+    if not _applies(lin):
+        return None
+    from sccli.kernels import compiled
+
+    out = np.empty(lin.q.shape)
+    b = np.broadcast_to(np.asarray(b, dtype=float), lin.eta.shape[:1]).copy()
+    gain = np.broadcast_to(np.asarray(gain, dtype=float), lin.eta.shape[1:]).copy()
+    compiled.rates(
+        np.ascontiguousarray(lin.eta), np.ascontiguousarray(lin.j_s),
+        np.ascontiguousarray(lin.d_theta), gain, b, bool(normalize), out,
+    )  # fmt: skip
+    return out
+
+
+def profile_values(profile, t: np.ndarray):
+    """``profile(t)`` at every ``t`` (a packed built-in profile), or None."""
+    if not loaded() or len(t) < MIN_POINTS:
+        return None
+    from sccli.kernels import compiled
+    from sccli.kernels.model import packed_profile
+
+    p = packed_profile(profile)
+    if p is None:
+        return None
+    out = np.empty(len(t))
+    compiled.profiles(p, np.ascontiguousarray(t, dtype=float), out)
+    return out
