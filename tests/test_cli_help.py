@@ -72,9 +72,8 @@ def test_summaries_fit_on_one_line_at_80_columns():
 def test_shell_completion_is_offered():
     text = help_text([], 120)
     assert "--install-completion" in text and "--show-completion" in text
-    # in a fresh process: typer's completion reads the environment (shell, program name),
-    # which other in-process tests may leave altered
-    result = subprocess.run([sys.executable, "-m", "sccli", "--show-completion", "bash"],
-                            capture_output=True, text=True, timeout=60)  # fmt: skip
+    # typer detects the shell from the parent process: run scp from bash, as a user would
+    command = f"{shlex.quote(sys.executable)} -m sccli --show-completion"
+    result = subprocess.run(["bash", "-c", command], capture_output=True, text=True, timeout=60)
     assert result.returncode == 0, result.stderr
     assert "_SCP_COMPLETE=complete_bash" in result.stdout
