@@ -73,7 +73,7 @@ def test_shell_completion_is_offered():
     text = help_text([], 120)
     assert "--install-completion" in text and "--show-completion" in text
     # typer detects the shell from the parent process: run scp from bash, as a user would
-    command = f"{shlex.quote(sys.executable)} -m sccli --show-completion"
+    command = f"{shlex.quote(sys.executable)} -m sccli --show-completion; exit $?"  # no exec
     result = subprocess.run(["bash", "-c", command], capture_output=True, text=True, timeout=60)
     assert result.returncode == 0, result.stderr
     assert "_SCP_COMPLETE=complete_bash" in result.stdout
