@@ -8,18 +8,35 @@ from typing import Annotated
 import typer
 
 from sccli import __version__
-from sccli.cli import animate, catalog, classify, show, track
-from sccli.cli import map as map_cli
+from sccli.cli.lazy import lazy_app
 
-app = typer.Typer(
+#: The commands, in the order of ``scp --help``: name -> "module:function". Each module is
+#: imported only when its command runs (or shows its help), so ``scp --help`` stays instant.
+COMMANDS = {
+    "show": "sccli.cli.show:show",
+    "classify": "sccli.cli.classify:classify",
+    "track": "sccli.cli.track:track",
+    "compare": "sccli.cli.track:compare",
+    "scenarios": "sccli.cli.catalog:scenarios",
+    "mechanisms": "sccli.cli.catalog:mechanisms",
+    "map": "sccli.cli.map:map_command",
+    "animate": "sccli.cli.animate:animate",
+}
+#: Settings shared by the app and its commands.
+SETTINGS = {
+    "add_completion": False,
+    "pretty_exceptions_enable": False,
+    "context_settings": {"help_option_names": ["-h", "--help"]},
+    "rich_markup_mode": None,
+}
+
+app = lazy_app(
+    COMMANDS,
+    SETTINGS,
     name="scp",
     help="\b\nFind and classify every singularity a parallel robot meets along a path,\n"
     "and simulate tracking through them with the singularity-consistent method.",
     no_args_is_help=True,
-    add_completion=False,
-    pretty_exceptions_enable=False,
-    context_settings={"help_option_names": ["-h", "--help"]},
-    rich_markup_mode=None,
 )
 
 
@@ -37,16 +54,6 @@ def _root(
     ] = False,
 ) -> None:
     """Singularities of parallel robots along a path (see the app's help)."""
-
-
-app.command()(show.show)
-app.command()(classify.classify)
-app.command()(track.track)
-app.command()(track.compare)
-app.command()(catalog.scenarios)
-app.command()(catalog.mechanisms)
-app.command("map")(map_cli.map_command)
-app.command()(animate.animate)
 
 
 def main() -> None:

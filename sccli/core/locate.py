@@ -27,6 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from sccli.core import sc
+from sccli.core.brent import brentq, fminbound
 
 #: Default location tolerance on the parameter ``tau``.
 XTOL = 1e-10
@@ -104,8 +105,6 @@ def root(param: Param, value: Callable, xtol: float = XTOL) -> float:
     An end where the value is exactly zero is the root. A bracket whose end values have one
     sign (roundoff at an end sample) gives the end with the smaller value.
     """
-    from scipy.optimize import brentq
-
     fa, fb = value(param.at(param.lo)), value(param.at(param.hi))
     if fa == 0 or fb == 0 or fa * fb > 0:
         return param.lo if abs(fa) <= abs(fb) else param.hi
@@ -117,15 +116,8 @@ def minimum(param: Param, name: str, start: tuple, xtol: float = XTOL) -> float:
 
     ``start = (tau, value)``: the sampled candidate, kept if the minimiser does no better.
     """
-    from scipy.optimize import minimize_scalar
-
-    res = minimize_scalar(
-        lambda tau: measure(param.at(tau), name),
-        bounds=(param.lo, param.hi),
-        method="bounded",
-        options={"xatol": xtol},
-    )
-    return float(res.x) if res.fun <= start[1] else float(start[0])
+    x, fx = fminbound(lambda tau: measure(param.at(tau), name), param.lo, param.hi, xtol)
+    return float(x) if fx <= start[1] else float(start[0])
 
 
 def locate_sign_change(param, value, tol, near_tol, test, xtol=XTOL, refine=None):

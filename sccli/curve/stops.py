@@ -74,7 +74,7 @@ def range_exit(curve: Curve, piece: Piece, lo: float, hi: float) -> list:
     s_b = piece.b.q[0]
     if lo <= s_b <= hi:
         return []
-    from scipy.optimize import brentq
+    from sccli.core.brent import brentq
 
     bound = hi if s_b > hi else lo
     lam = brentq(lambda x: curve.to_q(piece.point(x))[0] - bound, 0.0, 1.0, xtol=1e-13)
