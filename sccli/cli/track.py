@@ -37,6 +37,17 @@ Integrator = Annotated[
     str, typer.Option("--integrator", help=f"One of: {', '.join(INTEGRATORS)} (run.integrator).")
 ]
 Format = Annotated[str, typer.Option("--format", "-f", help="Output format: table or json.")]
+Trajectory = Annotated[
+    str,
+    typer.Option(
+        "--trajectory",
+        help="Trajectory file format: csv (trajectory.csv) or npz (trajectory.npz, numpy"
+        " arrays; smaller and faster for long runs).",
+    ),
+]
+#: Runs whose samples must all be held in memory (``--plot``, ``compare``, ``animate``, the
+#: adaptive integrator) are refused above this estimate; plain ``track`` runs stream.
+MEMORY_BUDGET = 2 * 1024**3
 
 
 class LazyProgress:
@@ -74,6 +85,32 @@ def _load(scenario: str, sets: list[str], **run):
     return sc_, sc_.track_settings, sc_.tolerances
 
 
+class Tee:
+    """A sink that hands each chunk to several sinks."""
+
+    def __init__(self, *sinks):
+        self.sinks = sinks
+
+    def write(self, samples) -> None:
+        for sink in self.sinks:
+            sink.write(samples)
+
+
+def check_memory(run, n: int, why: str, copies: int = 1) -> None:
+    """Refuse (a usage error) a run whose samples held in memory would exceed
+    :data:`MEMORY_BUDGET`; the message gives the estimate and what to do instead."""
+    from sccli.motion.track import memory_estimate
+
+    need = copies * memory_estimate(run, n)
+    if need > MEMORY_BUDGET:
+        raise SpecError(
+            f"{why} holds the whole run in memory: {run.duration:g} s at {run.rate:g} Hz would"
+            f" need about {need / 1024**3:.1f} GiB (limit {MEMORY_BUDGET / 1024**3:.0f} GiB);"
+            " shorten run.duration, lower run.rate, or run `scp track` without --plot and with"
+            " the rk4 integrator, which streams its samples"
+        )
+
+
 def _check_format(fmt: str) -> None:
     if fmt not in ("table", "json"):
         raise SpecError(f"--format: expected table or json, got {fmt!r}")
@@ -96,36 +133,55 @@ def track(
         typer.Option("--max-error", help="Exit 1 when max |eta| after the transient exceeds X."),
     ] = None,
     fmt: Format = "table",
+    trajectory: Trajectory = "csv",
     plot: PlotOption = False,
     plot_format: PlotFormatOption = "png",
     sets: SetOption = None,
 ) -> None:
     """Simulate singularity-consistent tracking (paper eq. 19) and write its trajectory.
 
-    Writes trajectory.csv and summary.json under --out (with --plot, also the figures)."""
-    from sccli.motion.track import track as run_track
-    from sccli.report.figures_track import plot_track
-    from sccli.report.trajectory import track_summary, track_tables, write_track
+    Writes trajectory.csv (or .npz) and summary.json under --out (with --plot, also the
+    figures). The samples are written as the run goes, so a long run needs little memory."""
+    from sccli.motion.integrate import STREAMED
+    from sccli.motion.samples import Collect
+    from sccli.motion.track import TrackResult, track_stream
+    from sccli.report.trajectory import TRAJECTORY_FORMATS, track_summary, track_tables, write_track
 
     with user_errors():
         _check_format(fmt)
+        if trajectory not in TRAJECTORY_FORMATS:
+            raise SpecError(f"--trajectory: expected csv or npz, got {trajectory!r}")
         plot_format = check_plot_format(plot_format, plot)
         if max_error is not None and not max_error > 0:
             raise SpecError(f"--max-error: expected a positive number, got {max_error:g}")
         sc_, run, (tol, near) = _load(
             scenario, sets, duration=duration, b=b, gain=gain, rate=rate, integrator=integrator
         )
+        if plot or run.integrator not in STREAMED:
+            why = "--plot" if plot else f"the {run.integrator} integrator"
+            check_memory(run, sc_.mechanism.n, why)
         folder = output_dir(out_dir or Path("scp-out") / sc_.name)
     progress = LazyProgress(f"tracking {sc_.name}")
+    keep = Collect() if plot else None
     try:
-        result = run_track(sc_.mechanism, sc_.path, sc_.q0, run, tol, near, progress)
-    finally:
-        progress.close()
-    summary = track_summary(result, sc_, run)
-    try:
-        paths = write_track(folder, result, summary)
+        writer = TRAJECTORY_FORMATS[trajectory](folder, sc_.mechanism.n)
+        sink = writer if keep is None else Tee(writer, keep)
+        try:
+            try:
+                result = track_stream(sc_.mechanism, sc_.path, sc_.q0, run, sink, tol, near,
+                                      progress)  # fmt: skip
+            finally:
+                progress.close()
+            summary = track_summary(result, sc_, run)
+            paths = write_track(folder, writer, summary)
+        except BaseException:
+            writer.discard()
+            raise
         if plot:
-            paths += [f.path for f in plot_track(sc_.mechanism, sc_.path, result, folder,
+            from sccli.report.figures_track import plot_track
+
+            whole = TrackResult.join(result, keep.samples())
+            paths += [f.path for f in plot_track(sc_.mechanism, sc_.path, whole, folder,
                                                  plot_format).values()]  # fmt: skip
     except OSError as e:
         fail(EXIT_COMPUTE, f"cannot write to {folder}: {e.strerror or e}")
@@ -189,6 +245,7 @@ def compare(
         sc_, run, (tol, near) = _load(
             scenario, sets, duration=duration, gain=gain, rate=rate, integrator=integrator
         )
+        check_memory(run, sc_.mechanism.n, "scp compare", copies=3)
         if ramp >= run.duration:
             raise SpecError(
                 f"--ramp: the start ramp ({ramp:g} s) must be shorter than the run"

@@ -58,14 +58,38 @@ class _TooManyEvaluations(Exception):
     pass
 
 
-def rk4(f, q0, duration, rate, stop=None, progress=None, **_) -> Integration:
-    """Fixed-step classical RK4 sampled at every step."""
+#: Samples per chunk of :func:`rk4_chunks`: small enough to bound memory, large enough that
+#: the per-chunk numpy work (linearize, measures, CSV text) runs at batch speed.
+CHUNK = 8192
+
+
+class Chunks:
+    """An iterator of ``(t, q)`` sample chunks; ``status`` and ``message`` are final once it is
+    exhausted (``completed``, ``stopped`` or ``failed``, as :class:`Integration`)."""
+
+    def __init__(self, generator_function, *args):
+        self.status, self.message = "completed", "completed"
+        self._it = generator_function(self, *args)
+
+    def __iter__(self):
+        return self._it
+
+
+def rk4_chunks(f, q0, duration, rate, stop=None, progress=None, chunk=CHUNK, **_) -> Chunks:
+    """Fixed-step classical RK4 as :func:`rk4`, its samples yielded in chunks of ``chunk``.
+
+    Yields ``(t, q)``: ``t`` shape ``(m,)``, ``q`` shape ``(m, n+1)``, consecutive and not
+    overlapping (the first chunk starts with ``q0``). The samples are those of :func:`rk4`.
+    """
+    return Chunks(_rk4_chunks, f, q0, duration, rate, stop, progress, chunk)
+
+
+def _rk4_chunks(state, f, q0, duration, rate, stop, progress, chunk):
     n_steps, h = steps(duration, rate)
     h2, h6 = 0.5 * h, h / 6.0
     q = [float(x) for x in q0]
-    out = [q]
+    out, first = [q], 0
     every = max(1, n_steps // 100)
-    status, message = "completed", "completed"
     isfinite = math.isfinite
     for k in range(n_steps):
         t = k * h
@@ -74,27 +98,56 @@ def rk4(f, q0, duration, rate, stop=None, progress=None, **_) -> Integration:
             if stop is not None:
                 reason = stop(t, q, k1)
                 if reason:
-                    status, message = "stopped", reason
+                    state.status, state.message = "stopped", reason
                     break
             k2 = f(t + h2, [a + h2 * b for a, b in zip(q, k1, strict=False)])
             k3 = f(t + h2, [a + h2 * b for a, b in zip(q, k2, strict=False)])
             k4 = f(t + h, [a + h * b for a, b in zip(q, k3, strict=False)])
         except NUMERIC_ERRORS as e:
-            status, message = "failed", f"integration failed at t = {t:.6g} s: {e}"
+            state.status, state.message = "failed", f"integration failed at t = {t:.6g} s: {e}"
             break
         q = [
             a + h6 * (b1 + 2.0 * (b2 + b3) + b4)
             for a, b1, b2, b3, b4 in zip(q, k1, k2, k3, k4, strict=False)
         ]
         if not isfinite(sum(q)):  # a NaN or inf anywhere makes the sum non-finite
-            status, message = "failed", f"integration failed at t = {t + h:.6g} s: non-finite state"
+            state.status = "failed"
+            state.message = f"integration failed at t = {t + h:.6g} s: non-finite state"
             break
         out.append(q)
         if progress is not None and k % every == 0:
             progress(k / n_steps)
+        if len(out) == chunk:
+            yield h * np.arange(first, first + len(out)), np.array(out)
+            first += len(out)
+            out = []
     if progress is not None:
         progress(1.0)
-    return Integration(h * np.arange(len(out)), np.array(out), status, message)
+    if out:
+        yield h * np.arange(first, first + len(out)), np.array(out)
+
+
+def rk4(f, q0, duration, rate, stop=None, progress=None, **_) -> Integration:
+    """Fixed-step classical RK4 sampled at every step."""
+    return collect(rk4_chunks(f, q0, duration, rate, stop, progress))
+
+
+def collect(chunks: Chunks) -> Integration:
+    """The whole :class:`Integration` of a :class:`Chunks` iterator."""
+    parts = list(chunks)
+    t = np.concatenate([p[0] for p in parts])
+    return Integration(t, np.concatenate([p[1] for p in parts]), chunks.status, chunks.message)
+
+
+def in_chunks(integration: Integration, chunk: int = CHUNK) -> Chunks:
+    """A whole :class:`Integration` as a :class:`Chunks` iterator (for :func:`adaptive`)."""
+
+    def pieces(state):
+        state.status, state.message = integration.status, integration.message
+        for k in range(0, len(integration.t), chunk):
+            yield integration.t[k : k + chunk], integration.q[k : k + chunk]
+
+    return Chunks(pieces)
 
 
 def adaptive(f, q0, duration, rate, stop=None, progress=None, rtol=1e-10, atol=1e-12):
@@ -151,5 +204,14 @@ def adaptive(f, q0, duration, rate, stop=None, progress=None, rtol=1e-10, atol=1
     return Integration(t, q, status, message)
 
 
+def adaptive_chunks(f, q0, duration, rate, stop=None, progress=None, chunk=CHUNK, **options):
+    """:func:`adaptive` as a :class:`Chunks` iterator (the whole run is held in memory)."""
+    return in_chunks(adaptive(f, q0, duration, rate, stop, progress, **options), chunk)
+
+
 #: Integrators by the name used in ``run.integrator`` and ``--integrator``.
 INTEGRATORS = {"rk4": rk4, "adaptive": adaptive}
+#: The same, as iterators of sample chunks (bounded memory for ``rk4``).
+CHUNKED = {"rk4": rk4_chunks, "adaptive": adaptive_chunks}
+#: Integrators whose memory does not grow with the run (:data:`CHUNKED` streams them).
+STREAMED = ("rk4",)

@@ -80,13 +80,34 @@ def hermite(t, q, qdot, k: int, tau: float):
     return val, der
 
 
-def find_passages(mechanism, path, t, q, qdot, tol=sc.TOL, near_tol=sc.NEAR_TOL) -> list[Passage]:
-    """All S1 passages, S2 and Type B (near-)points along the samples, in time order."""
+def find_passages(
+    mechanism, path, t, q, qdot, tol=sc.TOL, near_tol=sc.NEAR_TOL, lin=None, m=None
+) -> list[Passage]:
+    """All S1 passages, S2 and Type B (near-)points along the samples, in time order.
+
+    ``lin`` and ``m``: the samples' :func:`sc.linearize` and :func:`sc.measures`, when the
+    caller has them (they are computed otherwise).
+    """
     if len(t) < 2:
         return []
-    lin = sc.linearize(mechanism, path, q)
+    found = raw_passages(mechanism, path, t, q, qdot, tol, near_tol, lin, m)
+    return finish(found, float(t[-1] - t[0]), near_tol)
+
+
+def raw_passages(
+    mechanism, path, t, q, qdot, tol=sc.TOL, near_tol=sc.NEAR_TOL, lin=None, m=None, first=0
+) -> list[Passage]:
+    """The passages located on the samples ``t, q, qdot``, before :func:`finish`.
+
+    Only the sign changes between samples ``k >= first`` and ``k + 1``, and the minima at
+    samples ``k >= first`` (with both neighbours) are looked for; ``first`` lets a run
+    processed in overlapping chunks find each one once (see :mod:`sccli.motion.track`).
+    """
+    if lin is None:
+        lin = sc.linearize(mechanism, path, q)
+    if m is None:
+        m = sc.measures(lin)
     nu0 = lin.nu()[:, 0]
-    m = sc.measures(lin)
 
     def at(tau):
         k = min(max(int(np.searchsorted(t, tau, side="right")) - 1, 0), len(t) - 2)
@@ -98,7 +119,7 @@ def find_passages(mechanism, path, t, q, qdot, tol=sc.TOL, near_tol=sc.NEAR_TOL)
         )
 
     found = []
-    for k in np.flatnonzero(nu0[:-1] * nu0[1:] <= 0):
+    for k in _from(np.flatnonzero(nu0[:-1] * nu0[1:] <= 0), first):
         test = "sign change of nu_0"
         found.append(
             locate.locate_sign_change(
@@ -107,11 +128,19 @@ def find_passages(mechanism, path, t, q, qdot, tol=sc.TOL, near_tol=sc.NEAR_TOL)
         )
     for name in locate.MINIMA:
         values = np.asarray(getattr(m, name), dtype=float)
-        for k in locate.candidates(values, near_tol):
+        for k in _from(locate.candidates(values, near_tol), first):
             where = param(t[k - 1], t[k + 1])
             start = (float(t[k]), values[k])
             found.append(locate.locate_minimum(where, name, start, tol, near_tol, MIN_XTOL))
-    passages = [Passage(f.tau, *at(f.tau), f.point) for f in found if f is not None]
+    return [Passage(f.tau, *at(f.tau), f.point) for f in found if f is not None]
+
+
+def _from(indices: np.ndarray, first: int) -> np.ndarray:
+    return indices[indices >= first]
+
+
+def finish(passages: list[Passage], extent: float, near_tol: float) -> list[Passage]:
+    """Located passages of a run lasting ``extent`` seconds: in time order, duplicates
+    removed and near-Type-B points beside an exact S1 folded into it."""
     passages = locate.dedupe(passages, lambda e: e.t, GAP)
-    window = BESIDE * (t[-1] - t[0])
-    return fold_beside_s1(passages, [e.t for e in passages], window, near_tol)
+    return fold_beside_s1(passages, [e.t for e in passages], BESIDE * extent, near_tol)

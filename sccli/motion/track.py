@@ -17,14 +17,16 @@ from __future__ import annotations
 
 import contextlib
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
 from sccli.core import sc
 from sccli.motion.controller import sc_field, sc_rate
-from sccli.motion.integrate import INTEGRATORS
+from sccli.motion.integrate import CHUNK, CHUNKED, steps
 from sccli.motion.kernels import point_kernel
-from sccli.motion.passages import Passage, find_passages
+from sccli.motion.passages import Passage, finish, raw_passages
+from sccli.motion.samples import Collect, RunStats, Samples
 
 
 @dataclass(frozen=True)
@@ -70,37 +72,72 @@ class TrackResult:
         """The run finished: its duration is over, or it reached the end of the path."""
         return self.status in ("completed", "path_end")
 
+    @classmethod
+    def join(cls, run: TrackRun, samples: Samples) -> TrackResult:
+        """The result of a streamed ``run`` whose ``samples`` were kept."""
+        got = samples
+        return cls(run.method, got.t, got.q, got.qdot, got.eta, got.nu, got.b, run.status,
+                   run.message, run.events, run.transient)  # fmt: skip
+
+    @cached_property
+    def stats(self) -> RunStats:
+        """The run's summary figures (the same as a streamed run gathers)."""
+        stats = RunStats(self.transient)
+        stats.update(self.t, self.q, self.qdot, self.eta)
+        return stats
+
     @property
     def eta_norm(self) -> np.ndarray:
         return np.linalg.norm(self.eta, axis=1)
 
     @property
     def max_eta(self) -> float:
-        return float(self.eta_norm.max())
+        return self.stats.max_eta
 
     @property
     def max_eta_after_transient(self) -> float:
         """Max ``|eta|`` for ``t >= transient`` (the last sample if the run was shorter)."""
-        after = self.t >= self.transient
-        return float(self.eta_norm[after].max()) if after.any() else float(self.eta_norm[-1])
+        return self.stats.max_eta_after_transient
 
     @property
     def final_eta(self) -> float:
-        return float(self.eta_norm[-1])
+        return self.stats.final_eta
 
     @property
     def max_joint_speed(self) -> float:
         """Max ``|thetadot_i|`` over samples and chains (rad/s for rotary actuators)."""
-        return float(np.abs(self.qdot[:, 1:]).max())
+        return self.stats.max_joint_speed
 
     def closest_return(self) -> tuple[float, float]:
         """``(t, |q(t) - q(0)|)`` at the closest approach to the start after the transient."""
-        after = np.flatnonzero(self.t >= self.transient)
-        if not len(after):
-            return float("nan"), float("nan")
-        dist = np.linalg.norm(self.q[after] - self.q[0], axis=1)
-        k = int(np.argmin(dist))
-        return float(self.t[after[k]]), float(dist[k])
+        return self.stats.closest
+
+
+@dataclass(frozen=True)
+class TrackRun:
+    """A run streamed to a sink (:func:`track_stream`): everything but the samples.
+
+    Attributes
+    ----------
+    status, message, events, transient
+        As :class:`TrackResult`.
+    stats : RunStats
+        The summary figures, gathered chunk by chunk.
+    """
+
+    method: str
+    status: str
+    message: str
+    events: list[Passage]
+    transient: float
+    stats: RunStats
+
+    success = TrackResult.success
+    max_eta = TrackResult.max_eta
+    max_eta_after_transient = TrackResult.max_eta_after_transient
+    final_eta = TrackResult.final_eta
+    max_joint_speed = TrackResult.max_joint_speed
+    closest_return = TrackResult.closest_return
 
 
 def track(mechanism, path, q0, run, tol=sc.TOL, near_tol=sc.NEAR_TOL, progress=None, fast=True):
@@ -122,35 +159,85 @@ def track(mechanism, path, q0, run, tol=sc.TOL, near_tol=sc.NEAR_TOL, progress=N
     Returns
     -------
     TrackResult
+        The whole run in memory (:func:`memory_estimate`); :func:`track_stream` hands the
+        samples to a sink instead.
+    """
+    keep = Collect()
+    done = track_stream(mechanism, path, q0, run, keep, tol, near_tol, progress, fast)
+    return TrackResult.join(done, keep.samples())
+
+
+def track_stream(
+    mechanism, path, q0, run, sink, tol=sc.TOL, near_tol=sc.NEAR_TOL, progress=None, fast=True,
+    chunk=CHUNK,
+) -> TrackRun:  # fmt: skip
+    """:func:`track` in bounded memory: the samples go to ``sink.write(Samples)`` chunk by
+    chunk (``chunk`` samples, see :mod:`sccli.motion.samples`); events and summary figures
+    are gathered as they go.
+
+    Each sample is linearized and measured once (the stall test, the recorded rates and the
+    passages share it), except two samples per chunk that overlap the previous chunk so that
+    a passage between chunks is found.
+
+    Returns
+    -------
+    TrackRun
     """
     kernel = point_kernel(mechanism, path, fast)
     f = sc_field(kernel, run.b, run.gain, run.normalize, mechanism.diagonal)
-    integrate = INTEGRATORS[run.integrator]
-    sol = integrate(
-        f, q0, run.duration, run.rate, _range_stop(path), progress, rtol=run.rtol, atol=run.atol
-    )
-    # "stopped" is the s_range stop: the path ends there, which ends the run normally
-    status = {"completed": "completed", "stopped": "path_end"}.get(sol.status, "failed")
-    t, q, message = sol.t, sol.q, sol.message
-    if status == "failed":
-        message += FAILED_HINT
-    lin = sc.linearize(mechanism, path, q)
-    k = _stall(lin, tol, near_tol)
-    if k is not None:
-        t, q = t[: k + 1], q[: k + 1]
+    chunks = CHUNKED[run.integrator](
+        f, q0, run.duration, run.rate, _range_stop(path), progress, chunk=chunk, rtol=run.rtol,
+        atol=run.atol,
+    )  # fmt: skip
+    stats, found, tail = RunStats(run.transient), [], None
+    stall, nu_max, last = None, 0.0, None
+    for t, q in chunks:
+        if tail is not None:  # the last two samples of the previous chunk, then this one's
+            t, q = np.concatenate([tail.t, t]), np.concatenate([tail.q, q])
+        old = 0 if tail is None else len(tail.t)
         lin = sc.linearize(mechanism, path, q)
-        point = sc.classify_point(sc.linearize(mechanism, path, q[-1]), tol, near_tol)
+        m = sc.measures(lin)
+        low = np.flatnonzero(m.nu[old:] < tol)
+        if len(low):  # reached a Type B point: the trajectory ends there
+            stall = old + int(low[0])
+            cut = slice(0, stall + 1)
+            t, q, lin, m = t[cut], q[cut], _take(lin, cut), _cut(m, cut)
+        b = np.array([run.b(float(x)) for x in t[old:]])
+        new = slice(old, None)
+        qdot = _record_rate(_take(lin, new), b, run.gain, run.normalize)
+        if tail is not None:
+            qdot = np.concatenate([tail.qdot, qdot])
+        nu = lin.nu()
+        samples = Samples(t[new], q[new], qdot[new], lin.eta[new], nu[new], b)
+        sink.write(samples)
+        stats.update(samples.t, samples.q, samples.qdot, samples.eta)
+        nu_max = max(nu_max, float(np.linalg.norm(nu[new], axis=-1).max()))
+        found += raw_passages(mechanism, path, t, q, qdot, tol, near_tol, lin, m, max(old - 1, 0))
+        tail, last = Samples(t[-2:], q[-2:], qdot[-2:], None, None, None), _take(lin, -1)
+        if stall is not None:
+            break
+    status = {"completed": "completed", "stopped": "path_end"}.get(chunks.status, "failed")
+    message = chunks.message + (FAILED_HINT if status == "failed" else "")
+    if stall is None and float(np.linalg.norm(last.nu())) < STALL_RATIO * nu_max:
+        end = sc.classify_point(last, tol, near_tol)
+        stall = -1 if end.kind in ("S3", "S4") else None
+    if stall is not None:
+        point = sc.classify_point(last, tol, near_tol)
         status = "stalled"
         message = (
             f"stalled at a Type B point ({point.label}, chains {list(point.chains)}) at"
-            f" t = {t[-1]:.6g} s, s = {q[-1, 0]:.6g}: nu -> 0, qdot = b nu has a stationary point"
+            f" t = {stats.t_end:.6g} s, s = {float(last.q[0]):.6g}: nu -> 0, qdot = b nu has a"
+            " stationary point"
         )
-    b = np.array([run.b(float(x)) for x in t])
-    qdot = _record_rate(lin, b, run.gain, run.normalize)
-    events = find_passages(mechanism, path, t, q, qdot, tol, near_tol)
-    return TrackResult(
-        "SC", t, q, qdot, lin.eta, lin.nu(), b, status, message, events, run.transient
-    )
+    events = finish(found, stats.t_end - stats.t_first, near_tol)
+    return TrackRun("SC", status, message, events, run.transient, stats)
+
+
+def memory_estimate(run, n: int) -> int:
+    """Bytes a run of ``n`` chains needs when its samples are kept in memory (:func:`track`,
+    ``scp compare``, figures): the arrays of :class:`TrackResult` and their chunks, joined."""
+    samples = steps(run.duration, run.rate)[0] + 1
+    return 2 * samples * 8 * (2 + 3 * (n + 1) + n)
 
 
 #: Added to the message of a run whose integration broke down.
@@ -162,25 +249,6 @@ FAILED_HINT = (
 
 #: A run ending with ``|nu|`` below this fraction of its largest value has slowed to a stop.
 STALL_RATIO = 1e-2
-
-
-def _stall(lin: sc.Linearization, tol: float, near_tol: float) -> int | None:
-    """Sample index where the run stalls at a Type B point, or None.
-
-    Stalled: the scale-free ``nu`` measure drops below ``tol`` (the point is reached), or
-    the run ends near a Type B point (classified S3/S4 with ``near_tol``) with ``|nu|``
-    below :data:`STALL_RATIO` of its largest value along the run: ``qdot = b nu`` decays
-    towards the stationary point, which the flow approaches without reaching it.
-    """
-    low = np.flatnonzero(sc.measures(lin).nu < tol)
-    if len(low):
-        return int(low[0])
-    norm = np.linalg.norm(lin.nu(), axis=-1)
-    if norm[-1] < STALL_RATIO * norm.max():
-        end = sc.classify_point(_take(lin, len(norm) - 1), tol, near_tol)
-        if end.kind in ("S3", "S4"):
-            return len(norm) - 1
-    return None
 
 
 def _record_rate(lin, b, gain, normalize) -> np.ndarray:
@@ -196,11 +264,18 @@ def _record_rate(lin, b, gain, normalize) -> np.ndarray:
         return out
 
 
-def _take(lin: sc.Linearization, k: int) -> sc.Linearization:
+def _take(lin: sc.Linearization, k) -> sc.Linearization:
+    """The linearization at sample(s) ``k`` (an index or a slice)."""
     return sc.Linearization(
         lin.q[k], lin.eta[k], lin.j_s[k], lin.d_theta[k], lin.d_pose[k], lin.tangent[k],
         lin.diagonal, lin.twist_weights, lin.actuator_scale,
     )  # fmt: skip
+
+
+def _cut(m: sc.Measures, k) -> sc.Measures:
+    """The measures at sample(s) ``k`` (an index or a slice)."""
+    null = None if m.theta_null is None else m.theta_null[k]
+    return sc.Measures(m.theta[k], null, m.s_chain[k], m.s[k], m.nu[k])
 
 
 def _range_stop(path):

@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import os
 import tempfile
+from contextlib import ExitStack
 from pathlib import Path
 
 import numpy as np
@@ -15,14 +16,57 @@ def write_atomic(path: Path, text: str) -> None:
     write_set({Path(path): text})
 
 
-def write_set(files: dict) -> None:
+class Staged:
+    """A file written piece by piece (as a run goes): a temporary file beside ``path`` until
+    :func:`write_set` renames it together with the other files of the set, or :meth:`discard`.
+
+    Text (UTF-8, no newline translation) unless ``binary``.
+    """
+
+    def __init__(self, path, binary: bool = False):
+        self.path = Path(path)
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        fd, self.tmp = tempfile.mkstemp(
+            dir=self.path.parent, prefix=f".{self.path.name}.", suffix=".tmp"
+        )
+        self._stack = ExitStack()
+        mode = {"mode": "wb"} if binary else {"mode": "w", "encoding": "utf-8", "newline": ""}
+        try:
+            self.handle = self._stack.enter_context(os.fdopen(fd, **mode))
+        except BaseException:
+            os.close(fd)
+            self.discard()
+            raise
+
+    def write(self, data) -> None:
+        self.handle.write(data)
+
+    def close(self) -> None:
+        """Close the temporary file, with the usual permissions (mkstemp makes 0600)."""
+        self._stack.close()
+        os.chmod(self.tmp, 0o666 & ~_umask())
+
+    def discard(self) -> None:
+        """Close and remove the temporary file; the target is not touched."""
+        try:
+            self._stack.close()
+        finally:
+            Path(self.tmp).unlink(missing_ok=True)
+
+
+def write_set(files: dict, staged: tuple = ()) -> None:
     """Write several files as one set: all are written to temporary files first, then
     renamed; if any write fails, none of the targets is touched.
 
-    ``files`` maps paths to text. (The renames themselves are atomic one by one.)
+    ``files`` maps paths to text; ``staged`` are :class:`Staged` files already written,
+    renamed with them (and removed if the set fails). (The renames themselves are atomic
+    one by one.)
     """
     temps = []
     try:
+        for file in staged:
+            temps.append((file.tmp, file.path))
+            file.close()
         for path, text in files.items():
             path = Path(path)
             path.parent.mkdir(parents=True, exist_ok=True)

@@ -2,13 +2,17 @@
 
 ``trajectory.csv`` (DESIGN section 6): a header row, then one row per sample with the
 columns ``t, s, theta_1..theta_n, sdot, thetadot_1..thetadot_n, eta_1..eta_n,
-nu_0..nu_n, b``. ``summary.json`` has ``"schema": "sccli.track/1"``. Both are written
-atomically (temporary file and rename), the CSV first.
+nu_0..nu_n, b``, written chunk by chunk as the run goes (never the whole text in memory);
+or ``trajectory.npz`` with the arrays ``t, q, qdot, eta, nu, b``. ``summary.json`` has
+``"schema": "sccli.track/1"``. Both are written atomically as one set (temporary files
+renamed at the end), the trajectory first.
 """
 
 from __future__ import annotations
 
-import io
+import shutil
+import tempfile
+import zipfile
 from pathlib import Path
 
 import numpy as np
@@ -16,7 +20,8 @@ from rich.console import Group
 from rich.markup import escape
 from rich.table import Table
 
-from sccli.report.files import to_json, write_set
+from sccli.motion.samples import ARRAYS
+from sccli.report.files import Staged, to_json, write_set
 
 TRACK_SCHEMA = "sccli.track/1"
 COMPARE_SCHEMA = "sccli.compare/1"
@@ -36,18 +41,84 @@ def csv_columns(n: int) -> list[str]:
     )
 
 
-def trajectory_csv(result) -> str:
-    """The CSV text of a :class:`~sccli.motion.track.TrackResult`."""
-    n = result.eta.shape[1]
-    data = np.column_stack([result.t, result.q, result.qdot, result.eta, result.nu, result.b])
-    buffer = io.StringIO()
-    np.savetxt(buffer, data, fmt="%.15g", delimiter=",", header=",".join(csv_columns(n)),
-               comments="")  # fmt: skip
-    return buffer.getvalue()
+class CsvTrajectory:
+    """``trajectory.csv`` written as the run goes (a sink of
+    :func:`sccli.motion.track.track_stream`): the header, then each chunk's rows as
+    ``%.15g``, into a :class:`~sccli.report.files.Staged` file that :func:`write_track`
+    renames with ``summary.json``."""
+
+    name = "trajectory.csv"
+
+    def __init__(self, folder: Path, n: int):
+        self.columns = csv_columns(n)
+        self.file = Staged(Path(folder) / self.name)
+        self.row = ",".join(["%.15g"] * len(self.columns)) + "\n"
+        try:
+            self.file.write(",".join(self.columns) + "\n")
+        except BaseException:
+            self.file.discard()
+            raise
+
+    def write(self, samples) -> None:
+        data = np.column_stack([getattr(samples, name) for name in ARRAYS])
+        self.file.write((self.row * len(data)) % tuple(data.ravel().tolist()))
+
+    def finish(self):
+        """The :class:`~sccli.report.files.Staged` file, complete."""
+        return self.file
+
+    def discard(self) -> None:
+        self.file.discard()
+
+
+class NpzTrajectory:
+    """``trajectory.npz`` written as the run goes: each array (``t, q, qdot, eta, nu, b``,
+    shapes as :class:`~sccli.motion.track.TrackResult`) goes to an anonymous temporary file
+    chunk by chunk; :meth:`finish` copies them into the (uncompressed) ``.npz`` archive that
+    ``numpy.load`` reads. Memory stays one chunk, whatever the run's length."""
+
+    name = "trajectory.npz"
+
+    def __init__(self, folder: Path, n: int):
+        self.folder, self.rows, self.widths = Path(folder), 0, {}
+        self.parts = {name: tempfile.TemporaryFile(dir=self.folder) for name in ARRAYS}  # noqa: SIM115 (closed by finish or discard)
+        self.file = None
+
+    def write(self, samples) -> None:
+        for name, part in self.parts.items():
+            values = np.ascontiguousarray(getattr(samples, name), dtype="<f8")
+            self.widths[name] = values.shape[1:]
+            part.write(values.tobytes())
+        self.rows += len(samples)
+
+    def finish(self):
+        self.file = Staged(self.folder / self.name, binary=True)
+        with zipfile.ZipFile(self.file.handle, "w", zipfile.ZIP_STORED, allowZip64=True) as z:
+            for name, part in self.parts.items():
+                header = {"descr": "<f8", "fortran_order": False,
+                          "shape": (self.rows, *self.widths.get(name, ()))}  # fmt: skip
+                with z.open(f"{name}.npy", "w", force_zip64=True) as entry:
+                    np.lib.format.write_array_header_2_0(entry, header)
+                    part.seek(0)
+                    shutil.copyfileobj(part, entry, 1 << 20)
+                part.close()
+        return self.file
+
+    def discard(self) -> None:
+        for part in self.parts.values():
+            part.close()
+        if self.file is not None:
+            self.file.discard()
+
+
+#: Writers of the trajectory file by format (``scp track --trajectory``).
+TRAJECTORY_FORMATS = {"csv": CsvTrajectory, "npz": NpzTrajectory}
 
 
 def track_summary(result, scenario, settings) -> dict:
-    """The ``summary.json`` object."""
+    """The ``summary.json`` object of a :class:`~sccli.motion.track.TrackResult` or a
+    streamed :class:`~sccli.motion.track.TrackRun` (both carry ``stats``)."""
+    stats = result.stats
     t_back, d_back = result.closest_return()
     return {
         "schema": TRACK_SCHEMA,
@@ -58,28 +129,43 @@ def track_summary(result, scenario, settings) -> dict:
         "settings": settings.to_dict(),
         "status": result.status,
         "message": result.message,
-        "samples": len(result.t),
-        "t_end": float(result.t[-1]),
+        "samples": stats.samples,
+        "t_end": stats.t_end,
         "events": [e.to_dict() for e in result.events],
         "eta": {
-            "initial": float(result.eta_norm[0]),
+            "initial": stats.initial_eta,
             "max": result.max_eta,
             "max_after_transient": result.max_eta_after_transient,
             "final": result.final_eta,
             "transient": result.transient,
         },
         "max_joint_speed": result.max_joint_speed,
-        "max_sdot": float(np.abs(result.qdot[:, 0]).max()),
+        "max_sdot": stats.max_sdot,
         "closest_return_to_start": {"t": t_back, "distance": d_back},
     }
 
 
-def write_track(out: Path, result, summary: dict) -> list[Path]:
-    """Write ``trajectory.csv`` and ``summary.json`` into ``out`` as one set; returns the paths."""
-    out = Path(out)
-    paths = [out / "trajectory.csv", out / "summary.json"]
-    write_set({paths[0]: trajectory_csv(result), paths[1]: to_json(summary)})
-    return paths
+def write_track(out: Path, trajectory, summary: dict) -> list[Path]:
+    """Finish the ``trajectory`` file (a :data:`TRAJECTORY_FORMATS` writer that has had every
+    chunk) and write ``summary.json`` beside it, as one set; returns the two paths."""
+    staged = trajectory.finish()
+    path = Path(out) / "summary.json"
+    write_set({path: to_json(summary)}, staged=(staged,))
+    return [staged.path, path]
+
+
+def write_result(out: Path, result, summary: dict, fmt: str = "csv") -> list[Path]:
+    """Write a whole :class:`~sccli.motion.track.TrackResult` (``trajectory.<fmt>`` and
+    ``summary.json``) into ``out``; returns the paths."""
+    from sccli.motion.samples import Samples
+
+    writer = TRAJECTORY_FORMATS[fmt](out, result.eta.shape[1])
+    try:
+        writer.write(Samples(*(getattr(result, name) for name in ARRAYS)))
+        return write_track(out, writer, summary)
+    except BaseException:
+        writer.discard()
+        raise
 
 
 def track_tables(summary: dict):
