@@ -71,7 +71,7 @@ class RunStats:
     samples: int = 0
     t_first: float = math.nan
     t_end: float = math.nan
-    q_first: np.ndarray | None = None
+    q_first: np.ndarray | None = field(default=None, compare=False)
     initial_eta: float = math.nan
     max_eta: float = -math.inf
     final_eta: float = math.nan
