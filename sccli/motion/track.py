@@ -8,7 +8,9 @@ samples it at the control rate, finds the singular points passed
 
 * ``completed`` - the run reached its duration;
 * ``stalled`` - it met a Type B point (S3/S4, ``nu = 0``), where ``qdot = b nu`` has a
-  stationary point; the trajectory ends there;
+  stationary point; the trajectory ends there, and the point itself is located as
+  ``classify`` locates it (Gauss-Newton on ``[eta; nu] = 0`` from the last sample) and
+  classified there, so both commands name it alike;
 * ``failed`` - the integration could not go on (non-finite state, ``s`` left the
   path's ``s_range``); ``message`` says why and where.
 """
@@ -22,15 +24,70 @@ from functools import cached_property
 import numpy as np
 
 from sccli.core import sc
+from sccli.core.text import vector
+from sccli.curve.events import polish_type_b
+from sccli.curve.trace import Curve
 from sccli.motion.controller import sc_field, sc_rate
 from sccli.motion.integrate import CHUNK, CHUNKED, steps
 from sccli.motion.kernels import point_kernel
 from sccli.motion.passages import Passage, finish, raw_passages
-from sccli.motion.samples import Collect, RunStats, Samples
+from sccli.motion.samples import Collect, Return, RunStats, Samples, wrapped
+
+__all__ = [
+    "Return",
+    "TrackResult",
+    "TrackRun",
+    "closest_return",
+    "track",
+    "track_stream",
+    "wrapped",
+]
+
+
+class _Figures:
+    """The summary figures of a run, from its :class:`RunStats` ``stats``."""
+
+    @property
+    def success(self) -> bool:
+        """The run finished: its duration is over, or it reached the end of the path."""
+        return self.status in ("completed", "path_end")
+
+    @property
+    def max_eta(self) -> float:
+        return self.stats.max_eta
+
+    @property
+    def max_eta_after_transient(self) -> float | None:
+        """Max ``|eta|`` for ``t >= transient``; None if the run ended before (see
+        :attr:`after_transient_reason`)."""
+        return self.stats.max_eta_after_transient
+
+    @property
+    def after_transient_reason(self) -> str:
+        """Why :attr:`max_eta_after_transient` is None (empty when it is a number)."""
+        if self.stats.t_end >= self.transient:
+            return ""
+        return (
+            f"the run ended at t = {self.stats.t_end:.4g} s ({self.status}), before the"
+            f" {self.transient:g} s transient was over"
+        )
+
+    @property
+    def final_eta(self) -> float:
+        return self.stats.final_eta
+
+    @property
+    def max_joint_speed(self) -> float:
+        """Max ``|thetadot_i|`` over samples and chains (rad/s for rotary actuators)."""
+        return self.stats.max_joint_speed
+
+    def closest_return(self) -> Return:
+        """The closest return to the start after the transient (:meth:`RunStats.closest_return`)."""
+        return self.stats.closest_return()
 
 
 @dataclass(frozen=True)
-class TrackResult:
+class TrackResult(_Figures):
     """A sampled tracking run (SC or a baseline).
 
     Attributes
@@ -52,6 +109,11 @@ class TrackResult:
         ``|eta|`` from this time on is the tracking error.
     extra : dict
         Method-specific facts (e.g. a baseline's failure).
+    periods : ndarray, shape (n+1,) or None
+        Period of each coordinate of ``q`` (the path's period in ``s``, ``2 pi`` for angles,
+        ``inf`` otherwise); ``None``: none is periodic.
+    stall : StallPoint or None
+        Where a ``stalled`` run stopped: the located Type B point.
     """
 
     method: str
@@ -66,23 +128,20 @@ class TrackResult:
     events: list[Passage]
     transient: float
     extra: dict = field(default_factory=dict)
-
-    @property
-    def success(self) -> bool:
-        """The run finished: its duration is over, or it reached the end of the path."""
-        return self.status in ("completed", "path_end")
+    periods: np.ndarray | None = None
+    stall: StallPoint | None = None
 
     @classmethod
-    def join(cls, run: TrackRun, samples: Samples) -> TrackResult:
-        """The result of a streamed ``run`` whose ``samples`` were kept."""
-        got = samples
+    def join(cls, run: TrackRun, got: Samples) -> TrackResult:
+        """The result of a streamed ``run`` whose samples ``got`` were kept."""
         return cls(run.method, got.t, got.q, got.qdot, got.eta, got.nu, got.b, run.status,
-                   run.message, run.events, run.transient)  # fmt: skip
+                   run.message, run.events, run.transient, periods=run.periods,
+                   stall=run.stall)  # fmt: skip
 
     @cached_property
     def stats(self) -> RunStats:
         """The run's summary figures (the same as a streamed run gathers)."""
-        stats = RunStats(self.transient)
+        stats = RunStats(self.transient, self.periods)
         stats.update(self.t, self.q, self.qdot, self.eta)
         return stats
 
@@ -90,36 +149,14 @@ class TrackResult:
     def eta_norm(self) -> np.ndarray:
         return np.linalg.norm(self.eta, axis=1)
 
-    @property
-    def max_eta(self) -> float:
-        return self.stats.max_eta
-
-    @property
-    def max_eta_after_transient(self) -> float:
-        """Max ``|eta|`` for ``t >= transient`` (the last sample if the run was shorter)."""
-        return self.stats.max_eta_after_transient
-
-    @property
-    def final_eta(self) -> float:
-        return self.stats.final_eta
-
-    @property
-    def max_joint_speed(self) -> float:
-        """Max ``|thetadot_i|`` over samples and chains (rad/s for rotary actuators)."""
-        return self.stats.max_joint_speed
-
-    def closest_return(self) -> tuple[float, float]:
-        """``(t, |q(t) - q(0)|)`` at the closest approach to the start after the transient."""
-        return self.stats.closest
-
 
 @dataclass(frozen=True)
-class TrackRun:
+class TrackRun(_Figures):
     """A run streamed to a sink (:func:`track_stream`): everything but the samples.
 
     Attributes
     ----------
-    status, message, events, transient
+    method, status, message, events, transient, periods, stall
         As :class:`TrackResult`.
     stats : RunStats
         The summary figures, gathered chunk by chunk.
@@ -131,13 +168,44 @@ class TrackRun:
     events: list[Passage]
     transient: float
     stats: RunStats
+    periods: np.ndarray | None = None
+    stall: StallPoint | None = None
 
-    success = TrackResult.success
-    max_eta = TrackResult.max_eta
-    max_eta_after_transient = TrackResult.max_eta_after_transient
-    final_eta = TrackResult.final_eta
-    max_joint_speed = TrackResult.max_joint_speed
-    closest_return = TrackResult.closest_return
+
+@dataclass(frozen=True)
+class StallPoint:
+    """The Type B point a stalled run approaches: ``q`` (shape ``(n+1,)``) and its class."""
+
+    q: np.ndarray
+    point: sc.PointClass
+
+    def to_dict(self) -> dict:
+        p = self.point
+        return {
+            "kind": p.kind,
+            "label": p.label,
+            "relation": p.relation,
+            "near": p.near,
+            "s": float(self.q[0]),
+            "theta": self.q[1:].tolist(),
+            "chains": list(p.chains),
+            "measure": p.measure,
+        }
+
+
+def closest_return(t, q, transient: float, periods=None) -> Return:
+    """The closest approach of ``q(t)`` to ``q(0)`` after ``transient``
+    (:meth:`RunStats.closest_return` of the samples ``t``, ``q``)."""
+    q = np.asarray(q, dtype=float)
+    stats = RunStats(transient, periods)
+    stats.update(np.asarray(t, dtype=float), q, np.zeros_like(q), np.zeros((len(q), 1)))
+    return stats.closest_return()
+
+
+def periods_of(mechanism, path) -> np.ndarray:
+    """Period of each augmented coordinate: the path's in ``s``, ``2 pi`` for angles."""
+    theta = 2 * np.pi if mechanism.periodic else np.inf
+    return np.array([getattr(path, "period", np.inf)] + [theta] * mechanism.n)
 
 
 def track(mechanism, path, q0, run, tol=sc.TOL, near_tol=sc.NEAR_TOL, progress=None, fast=True):
@@ -189,7 +257,8 @@ def track_stream(
         f, q0, run.duration, run.rate, _range_stop(path), progress, chunk=chunk, rtol=run.rtol,
         atol=run.atol,
     )  # fmt: skip
-    stats, found, tail = RunStats(run.transient), [], None
+    periods = periods_of(mechanism, path)
+    stats, found, tail = RunStats(run.transient, periods), [], None
     stall, nu_max, last = None, 0.0, None
     for t, q in chunks:
         if tail is not None:  # the last two samples of the previous chunk, then this one's
@@ -216,21 +285,25 @@ def track_stream(
         tail, last = Samples(t[-2:], q[-2:], qdot[-2:], None, None, None), _take(lin, -1)
         if stall is not None:
             break
+    # "stopped" is the s_range stop: the path ends there, which ends the run normally
     status = {"completed": "completed", "stopped": "path_end"}.get(chunks.status, "failed")
     message = chunks.message + (FAILED_HINT if status == "failed" else "")
     if stall is None and float(np.linalg.norm(last.nu())) < STALL_RATIO * nu_max:
+        # the run ends slowing down towards a Type B point it approaches without reaching
         end = sc.classify_point(last, tol, near_tol)
         stall = -1 if end.kind in ("S3", "S4") else None
+    located = None
     if stall is not None:
-        point = sc.classify_point(last, tol, near_tol)
+        located = stall_point(mechanism, path, last.q, tol, near_tol)
         status = "stalled"
+        p = located.point
         message = (
-            f"stalled at a Type B point ({point.label}, chains {list(point.chains)}) at"
-            f" t = {stats.t_end:.6g} s, s = {float(last.q[0]):.6g}: nu -> 0, qdot = b nu has a"
-            " stationary point"
+            f"stalled at a Type B point ({p.label}, chains {list(p.chains)}) at"
+            f" s = {located.q[0]:.6g}, theta = {vector(located.q[1:])}, approached by"
+            f" t = {stats.t_end:.6g} s: nu -> 0, qdot = b nu has a stationary point"
         )
     events = finish(found, stats.t_end - stats.t_first, near_tol)
-    return TrackRun("SC", status, message, events, run.transient, stats)
+    return TrackRun("SC", status, message, events, run.transient, stats, periods, located)
 
 
 def memory_estimate(run, n: int) -> int:
@@ -238,6 +311,16 @@ def memory_estimate(run, n: int) -> int:
     ``scp compare``, figures): the arrays of :class:`TrackResult` and their chunks, joined."""
     samples = steps(run.duration, run.rate)[0] + 1
     return 2 * samples * 8 * (2 + 3 * (n + 1) + n)
+
+
+def stall_point(mechanism, path, q_end, tol, near_tol) -> StallPoint:
+    """The Type B point a run stalled towards, located from its last sample ``q_end`` as
+    ``classify`` locates one (:func:`sccli.curve.events.polish_type_b`) and classified at
+    the located point; the last sample itself if the refinement does not converge."""
+    curve = Curve(mechanism, path, q_end)
+    u = polish_type_b(curve, curve.to_u(q_end), reach=0.1 * curve.length, iters=30)
+    q = curve.to_q(u)
+    return StallPoint(q, sc.classify_point(sc.linearize(mechanism, path, q), tol, near_tol))
 
 
 #: Added to the message of a run whose integration broke down.

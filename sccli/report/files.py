@@ -54,20 +54,22 @@ class Staged:
             Path(self.tmp).unlink(missing_ok=True)
 
 
-def write_set(files: dict, staged: tuple = ()) -> None:
+def write_set(files: dict) -> None:
     """Write several files as one set: all are written to temporary files first, then
     renamed; if any write fails, none of the targets is touched.
 
-    ``files`` maps paths to text; ``staged`` are :class:`Staged` files already written,
-    renamed with them (and removed if the set fails). (The renames themselves are atomic
-    one by one.)
+    ``files`` maps paths to text, or to a :class:`Staged` file already written (renamed with
+    the others, removed if the set fails). (The renames themselves are atomic one by one.)
     """
     temps = []
     try:
-        for file in staged:
-            temps.append((file.tmp, file.path))
-            file.close()
+        for file in files.values():
+            if isinstance(file, Staged):
+                temps.append((file.tmp, file.path))
+                file.close()
         for path, text in files.items():
+            if isinstance(text, Staged):
+                continue
             path = Path(path)
             path.parent.mkdir(parents=True, exist_ok=True)
             fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
@@ -110,13 +112,23 @@ def _umask() -> int:
 
 
 def to_json(data) -> str:
-    """JSON text with numpy values converted and non-finite numbers as null."""
+    """JSON text with numpy values converted and non-finite numbers as null.
+
+    Every null carries its reason in the same object: a ``KEY_reason`` (or ``reason``) beside
+    it, set by whoever made the value None; a non-finite number nobody explained gets
+    ``KEY_reason: "not a finite number (nan)"``.
+    """
     return json.dumps(_plain(data), indent=2) + "\n"
 
 
 def _plain(x):
     if isinstance(x, dict):
-        return {str(k): _plain(v) for k, v in x.items()}
+        out = {str(k): _plain(v) for k, v in x.items()}
+        for k, v in x.items():
+            unexplained = f"{k}_reason" not in out and "reason" not in out
+            if unexplained and isinstance(v, (float, np.floating)) and not np.isfinite(v):
+                out[f"{k}_reason"] = f"not a finite number ({float(v)})"
+        return out
     if isinstance(x, (list, tuple)):
         return [_plain(v) for v in x]
     if isinstance(x, np.ndarray):
