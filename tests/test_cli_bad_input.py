@@ -61,6 +61,7 @@ def test_an_unusable_output_folder_is_refused_before_computing(tmp_path, command
     blocker = tmp_path / "a_file"
     blocker.write_text("keep me")
     monkeypatch.setattr("sccli.motion.track.track", _must_not_run)
+    monkeypatch.setattr("sccli.motion.track.track_stream", _must_not_run)
     monkeypatch.setattr("sccli.curve.classify.classify", _must_not_run)
     r = run(*command, blocker)
     assert r.exit_code == 2 and "exists and is not a folder" in r.stderr
@@ -75,6 +76,7 @@ def test_the_guard_catches_a_computation_when_the_folder_is_fine(tmp_path, comma
     """The control for the test above: the same patch, a usable folder, so the computation
     starts and the guard fires. Without it the test above could pass with a dead patch."""
     monkeypatch.setattr("sccli.motion.track.track", _must_not_run)
+    monkeypatch.setattr("sccli.motion.track.track_stream", _must_not_run)
     monkeypatch.setattr("sccli.curve.classify.classify", _must_not_run)
     r = run(*command, tmp_path / "fine")
     assert isinstance(r.exception, AssertionError) and "the computation ran" in str(r.exception)
