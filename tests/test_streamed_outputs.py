@@ -60,13 +60,13 @@ def test_chunked_run_is_the_whole_run(duration, sets, chunk):
     assert sets or len(run.events) >= 1
 
 
-def test_run_stats_are_the_figures_of_the_arrays():
-    sc_ = scenario(4)
+@pytest.mark.parametrize("name", ["five_bar_paper", "examples/five_bar_crank.yaml"])
+def test_run_stats_are_the_figures_of_the_arrays(name):
+    sc_ = load_scenario(name)
     r = track(sc_.mechanism, sc_.path, sc_.q0, sc_.track_settings)
     norm = np.linalg.norm(r.eta, axis=1)
     after = r.t >= r.transient
-    dist = np.linalg.norm(r.q[after] - r.q[0], axis=1)
-    stats = RunStats(r.transient)
+    stats = RunStats(r.transient, r.periods)
     for k in range(0, len(r.t), 613):  # in uneven pieces
         stats.update(r.t[k : k + 613], r.q[k : k + 613], r.qdot[k : k + 613], r.eta[k : k + 613])
     assert stats.samples == len(r.t) and stats.t_end == r.t[-1]
@@ -74,7 +74,18 @@ def test_run_stats_are_the_figures_of_the_arrays():
     assert stats.max_eta_after_transient == norm[after].max() and stats.final_eta == norm[-1]
     assert stats.max_joint_speed == np.abs(r.qdot[:, 1:]).max()
     assert stats.max_sdot == np.abs(r.qdot[:, 0]).max()
-    assert stats.closest == (r.t[after][np.argmin(dist)], dist.min())
+    # the closest return: the smallest interior local minimum of the distance to the start,
+    # angles compared modulo 2 pi
+    dq = r.q[after] - r.q[0]
+    dq[:, 1:] = (dq[:, 1:] + np.pi) % (2 * np.pi) - np.pi
+    dist = np.linalg.norm(dq, axis=1)
+    inner = [k for k in range(1, len(dist) - 1) if dist[k - 1] > dist[k] <= dist[k + 1]]
+    back = stats.closest_return()
+    assert inner, "both runs come back near their start"
+    best = min(inner, key=lambda k: (dist[k], k))
+    assert back.t == r.t[after][best]
+    assert back.distance == pytest.approx(dist[best], abs=1e-12)
+    assert back == r.closest_return()
 
 
 def test_streamed_csv_is_the_whole_text_csv(tmp_path):
