@@ -182,7 +182,12 @@ def test_streamed_memory_does_not_grow_with_the_run():
         ["compare", "five_bar_paper", "--duration", "10000"],
     ],
 )
-def test_runs_held_in_memory_are_refused_with_an_estimate(tmp_path, args):
+def test_runs_held_in_memory_are_refused_with_an_estimate(tmp_path, args, monkeypatch):
+    def must_not_run(*a, **k):
+        raise AssertionError("the run started")
+
+    for name in ("track.track", "track.track_stream", "compare.track"):
+        monkeypatch.setattr(f"sccli.motion.{name}", must_not_run)
     r = CliRunner().invoke(app, [*args, "--out", str(tmp_path)] if args[0] == "track" else args)
     assert r.exit_code == 2, r.output
     assert "GiB" in r.output and "in memory" in r.output and "Traceback" not in r.output

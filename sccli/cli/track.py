@@ -159,7 +159,7 @@ def track(
         )
         if plot or run.integrator not in STREAMED:
             why = "--plot" if plot else f"the {run.integrator} integrator"
-            check_memory(run, sc_.mechanism.n, why)
+            check_memory(run, sc_.mechanism.n, why, copies=2 if plot else 1)  # figures: a copy
         folder = output_dir(out_dir or Path("scp-out") / sc_.name)
     progress = LazyProgress(f"tracking {sc_.name}")
     keep = Collect() if plot else None
