@@ -144,7 +144,7 @@ def track(
     figures). The samples are written as the run goes, so a long run needs little memory."""
     from sccli.motion.integrate import STREAMED
     from sccli.motion.samples import Collect
-    from sccli.motion.track import TrackResult, track_stream
+    from sccli.motion.track import TrackResult, branching, track_stream
     from sccli.report.trajectory import TRAJECTORY_FORMATS, track_summary, track_tables, write_track
 
     with user_errors():
@@ -157,8 +157,9 @@ def track(
         sc_, run, (tol, near) = _load(
             scenario, sets, duration=duration, b=b, gain=gain, rate=rate, integrator=integrator
         )
-        if plot or run.integrator not in STREAMED:
-            why = "--plot" if plot else f"the {run.integrator} integrator"
+        if plot or run.integrator not in STREAMED or branching(run):
+            why = ("--plot" if plot else f"the {run.integrator} integrator"
+                   if run.integrator not in STREAMED else "run.branch")  # fmt: skip
             check_memory(run, sc_.mechanism.n, why, copies=2 if plot else 1)  # figures: a copy
         folder = output_dir(out_dir or Path("scp-out") / sc_.name)
     progress = LazyProgress(f"tracking {sc_.name}")

@@ -28,7 +28,7 @@ from sccli.curve.stops import Termination, closure, collapse, periods, range_exi
 from sccli.curve.trace import Curve, Piece, Sample, Stepper, start_sigma
 
 SCHEMA = "sccli.classify/1"
-KINDS = ("S1", "S2", "S3", "S4")
+KINDS = ("S1", "S2", "S3", "S4", "P")
 
 
 @dataclass(frozen=True)
@@ -69,6 +69,8 @@ class CurveSamples:
         Theta measures per chain.
     s, nu : ndarray, shape (N,)
         The ``s`` and ``nu`` measures.
+    p : ndarray, shape (N,)
+        The platform measure (:func:`sccli.core.sc.measures`).
     """
 
     q: np.ndarray
@@ -76,6 +78,7 @@ class CurveSamples:
     theta: np.ndarray
     s: np.ndarray
     nu: np.ndarray
+    p: np.ndarray | None = None
 
 
 @dataclass(frozen=True)
@@ -209,12 +212,12 @@ def _result(samples, events, terms, note, q_start, settings) -> ClassifyResult:
         curve = CurveSamples(
             np.array([p.q for p in samples]), np.array([p.arc for p in samples]),
             np.array([p.m.theta for p in samples]), np.array([float(p.m.s) for p in samples]),
-            np.array([float(p.m.nu) for p in samples]),
+            np.array([float(p.m.nu) for p in samples]), np.array([float(p.m.p) for p in samples]),
         )  # fmt: skip
     else:
         n1 = len(q_start)
         curve = CurveSamples(np.zeros((0, n1)), np.zeros(0), np.zeros((0, n1 - 1)),
-                             np.zeros(0), np.zeros(0))  # fmt: skip
+                             np.zeros(0), np.zeros(0), np.zeros(0))  # fmt: skip
     message = "; ".join(t.message for t in terms)
     closed = any(t.status == "closed" for t in terms)
     return ClassifyResult(events, curve, status, message, closed, note, terms, q_start, settings)
@@ -241,8 +244,12 @@ def _pull_on(curve: Curve, q0: np.ndarray):
     )
 
 
-def _trace(curve: Curve, u0: np.ndarray, direction: int, st: Settings, arc_sign: int):
+def _trace(curve: Curve, u0: np.ndarray, direction: int, st: Settings, arc_sign: int,
+           toward: np.ndarray | None = None):  # fmt: skip
     """Trace one way from ``u0``; returns ``(samples, events, termination)``.
+
+    ``toward`` (scaled, shape ``(n+1,)``), if given, orients the start tangent along it
+    instead of by ``direction`` (a half-branch leaving a Type B point, :mod:`sccli.branches`).
 
     If the numbers break down (e.g. a constraint leaves its domain), the trace ends as
     ``failed`` with the place and the reason, keeping the samples and events so far.
@@ -252,7 +259,7 @@ def _trace(curve: Curve, u0: np.ndarray, direction: int, st: Settings, arc_sign:
     try:
         # overflow and NaN are caught as results (non-convergence, failed steps), not warnings
         with np.errstate(over="ignore", invalid="ignore"):
-            return _trace_into(samples, events, curve, u0, direction, st, arc_sign)
+            return _trace_into(samples, events, curve, u0, direction, st, arc_sign, toward)
     except sc.NUMERIC_ERRORS as e:
         q = samples[-1].q if samples else curve.to_q(u0)
         arc = samples[-1].arc if samples else 0.0
@@ -260,8 +267,11 @@ def _trace(curve: Curve, u0: np.ndarray, direction: int, st: Settings, arc_sign:
         return samples, events, Termination(direction, "failed", msg, q, arc)
 
 
-def _trace_into(samples, events, curve, u0, direction, st, arc_sign):
-    first = curve.sample(u0, 0.0, None, sign=start_sigma(curve, u0, direction))
+def _trace_into(samples, events, curve, u0, direction, st, arc_sign, toward=None):
+    if toward is None:
+        first = curve.sample(u0, 0.0, None, sign=start_sigma(curve, u0, direction))
+    else:
+        first = curve.sample(u0, 0.0, np.asarray(toward, dtype=float))
     h_max = st.step or 0.5 * curve.length
     stepper = Stepper(curve, first, h_max, arc_sign)
     samples.append(first)

@@ -18,7 +18,7 @@ samples it at the control rate, finds the singular points passed
 from __future__ import annotations
 
 import contextlib
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from functools import cached_property
 
 import numpy as np
@@ -28,7 +28,7 @@ from sccli.core.text import vector
 from sccli.curve.events import polish_type_b
 from sccli.curve.trace import Curve
 from sccli.motion.controller import sc_field, sc_rate
-from sccli.motion.integrate import CHUNK, CHUNKED, steps
+from sccli.motion.integrate import CHUNK, CHUNKED, INTEGRATORS, Integration, in_chunks, steps
 from sccli.motion.kernels import point_kernel
 from sccli.motion.passages import Passage, finish, raw_passages
 from sccli.motion.samples import Collect, Return, RunStats, Samples, wrapped
@@ -135,7 +135,7 @@ class TrackResult(_Figures):
     def join(cls, run: TrackRun, got: Samples) -> TrackResult:
         """The result of a streamed ``run`` whose samples ``got`` were kept."""
         return cls(run.method, got.t, got.q, got.qdot, got.eta, got.nu, got.b, run.status,
-                   run.message, run.events, run.transient, periods=run.periods,
+                   run.message, run.events, run.transient, run.extra, periods=run.periods,
                    stall=run.stall)  # fmt: skip
 
     @cached_property
@@ -170,6 +170,7 @@ class TrackRun(_Figures):
     stats: RunStats
     periods: np.ndarray | None = None
     stall: StallPoint | None = None
+    extra: dict = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -253,10 +254,14 @@ def track_stream(
     """
     kernel = point_kernel(mechanism, path, fast)
     f = sc_field(kernel, run.b, run.gain, run.normalize, mechanism.diagonal)
-    chunks = CHUNKED[run.integrator](
-        f, q0, run.duration, run.rate, _range_stop(path), progress, chunk=chunk, rtol=run.rtol,
-        atol=run.atol,
-    )  # fmt: skip
+    branch = _branch_run(mechanism, path, q0, run, kernel, f, progress, tol, chunk)
+    if branch is None:
+        chunks = CHUNKED[run.integrator](
+            f, q0, run.duration, run.rate, _range_stop(path), progress, chunk=chunk,
+            rtol=run.rtol, atol=run.atol,
+        )  # fmt: skip
+    else:
+        chunks = branch.chunks
     periods = periods_of(mechanism, path)
     stats, found, tail = RunStats(run.transient, periods), [], None
     stall, nu_max, last = None, 0.0, None
@@ -272,6 +277,8 @@ def track_stream(
             cut = slice(0, stall + 1)
             t, q, lin, m = t[cut], q[cut], _take(lin, cut), _cut(m, cut)
         b = np.array([run.b(float(x)) for x in t[old:]])
+        if branch is not None:  # b's sign after each branch passage
+            b = b * branch.sign[stats.samples : stats.samples + len(b)]
         new = slice(old, None)
         qdot = _record_rate(_take(lin, new), b, run.gain, run.normalize)
         if tail is not None:
@@ -288,6 +295,8 @@ def track_stream(
     # "stopped" is the s_range stop: the path ends there, which ends the run normally
     status = {"completed": "completed", "stopped": "path_end"}.get(chunks.status, "failed")
     message = chunks.message + (FAILED_HINT if status == "failed" else "")
+    if branch is not None and branch.end is not None:
+        status, message = branch.end
     if stall is None and float(np.linalg.norm(last.nu())) < STALL_RATIO * nu_max:
         # the run ends slowing down towards a Type B point it approaches without reaching
         end = sc.classify_point(last, tol, near_tol)
@@ -297,13 +306,58 @@ def track_stream(
         located = stall_point(mechanism, path, last.q, tol, near_tol)
         status = "stalled"
         p = located.point
+        note = "" if branch is None else branch.note
         message = (
             f"stalled at a Type B point ({p.label}, chains {list(p.chains)}) at"
             f" s = {located.q[0]:.6g}, theta = {vector(located.q[1:])}, approached by"
             f" t = {stats.t_end:.6g} s: nu -> 0, qdot = b nu has a stationary point"
-        )
+        ) + (f"; {note}" if note else "")
     events = finish(found, stats.t_end - stats.t_first, near_tol)
-    return TrackRun("SC", status, message, events, run.transient, stats, periods, located)
+    extra = {}
+    if branch is not None and branch.passages:
+        # a branch passage is one step, not motion: what interpolation sees inside it (an S1
+        # where a chain's mode flips across the step) is the passage itself
+        steps_ = [(p.t, p.t + 1.0 / run.rate) for p in branch.passages]
+        events = [e for e in events if not any(a < e.t < b for a, b in steps_)]
+        extra = {"branch_passages": branch.passages}
+    return TrackRun("SC", status, message, events, run.transient, stats, periods, located, extra)
+
+
+@dataclass(frozen=True)
+class _Branched:
+    """A run through Type B points onto chosen branches (``run.branch``), held whole:
+    its samples as :class:`~sccli.motion.integrate.Chunks`, the sign of ``b`` at each sample,
+    the passages, and the ``(status, message)`` the passages end the run with (or None)."""
+
+    chunks: object
+    sign: np.ndarray
+    passages: list
+    note: str
+    end: tuple | None
+
+
+def branching(run) -> bool:
+    """The run passes Type B points onto chosen branches (``run.branch`` other than stall):
+    its samples are held in memory (:func:`sccli.branches.passage.pass_branches`)."""
+    return any(c != "stall" for c in getattr(run, "branch", ("stall",)))
+
+
+def _branch_run(mechanism, path, q0, run, kernel, f, progress, tol, chunk) -> _Branched | None:
+    """The whole run with its branch passages (:func:`branching`), or None when it has none."""
+    if not branching(run):
+        return None
+    from sccli.branches.passage import pass_branches
+
+    integrate = INTEGRATORS[run.integrator]
+    sol = integrate(
+        f, q0, run.duration, run.rate, _range_stop(path), progress, rtol=run.rtol, atol=run.atol
+    )
+    resume = _resumer(kernel, path, run, integrate, mechanism.diagonal)
+    t, q, sign, end, text, passages, note = pass_branches(mechanism, path, run, sol.t, sol.q,
+                                                          resume, tol)  # fmt: skip
+    whole = Integration(t, q, sol.status, sol.message)
+    return _Branched(in_chunks(whole, chunk), sign, passages, note,
+                     None if end is None else (end, text))  # fmt: skip
 
 
 def memory_estimate(run, n: int) -> int:
@@ -321,6 +375,24 @@ def stall_point(mechanism, path, q_end, tol, near_tol) -> StallPoint:
     u = polish_type_b(curve, curve.to_u(q_end), reach=0.1 * curve.length, iters=30)
     q = curve.to_q(u)
     return StallPoint(q, sc.classify_point(sc.linearize(mechanism, path, q), tol, near_tol))
+
+
+def _resumer(kernel, path, run, integrate, diagonal):
+    """``resume(q_start, t_start, factor)`` for :func:`sccli.branches.passage.pass_branches`:
+    the same closed loop from ``q_start`` at ``t_start`` to the end, ``b`` times ``factor``."""
+    from sccli.branches.passage import Shifted
+
+    def resume(q_start, t_start, factor):
+        rest = run.duration - t_start
+        if rest <= 0:
+            return np.zeros(0), np.zeros((0, len(q_start))), "completed", "the run's end"
+        f = sc_field(kernel, Shifted(run.b, t_start, factor), run.gain, run.normalize, diagonal)
+        sol = integrate(f, q_start, rest, run.rate, _range_stop(path), None, rtol=run.rtol,
+                        atol=run.atol)  # fmt: skip
+        status = {"completed": "completed", "stopped": "path_end"}.get(sol.status, "failed")
+        return t_start + sol.t, sol.q, status, sol.message
+
+    return resume
 
 
 #: Added to the message of a run whose integration broke down.
@@ -356,9 +428,10 @@ def _take(lin: sc.Linearization, k) -> sc.Linearization:
 
 
 def _cut(m: sc.Measures, k) -> sc.Measures:
-    """The measures at sample(s) ``k`` (an index or a slice)."""
-    null = None if m.theta_null is None else m.theta_null[k]
-    return sc.Measures(m.theta[k], null, m.s_chain[k], m.s[k], m.nu[k])
+    """The measures at sample(s) ``k`` (an index or a slice); None fields stay None."""
+    return sc.Measures(
+        **{f.name: None if (v := getattr(m, f.name)) is None else v[k] for f in fields(m)}
+    )
 
 
 def _range_stop(path):

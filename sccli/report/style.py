@@ -36,6 +36,7 @@ KIND_STYLE = {
     "S2": (OKABE_ITO["blue"], "s"),
     "S3": (OKABE_ITO["purple"], "D"),
     "S4": (OKABE_ITO["black"], "X"),
+    "P": (OKABE_ITO["sky"], "^"),
     "regular": (OKABE_ITO["green"], "."),
 }
 #: The colour of the path and of highlighted (singular) chains.
@@ -107,6 +108,19 @@ def kind_style(kind: str, near: bool = False) -> dict:
         "linestyle": "none",
         "markersize": 8,
     }
+
+
+#: Legend text of each kind's marker (hollow markers are the near-kinds).
+KIND_LEGEND = {"P": "P (platform singularity)"}
+
+
+def kind_handles(kinds) -> list:
+    """Legend handles, one marker per kind in ``kinds`` (in order, each once)."""
+    from matplotlib.lines import Line2D
+
+    return [
+        Line2D([], [], label=KIND_LEGEND.get(k, k), **kind_style(k)) for k in dict.fromkeys(kinds)
+    ]
 
 
 def event_label(event) -> str:

@@ -19,6 +19,7 @@ import numpy as np
 from rich.console import Group
 from rich.markup import escape
 from rich.table import Table
+from rich.text import Text
 
 from sccli.motion.samples import ARRAYS
 from sccli.report.files import Staged, to_json, write_set
@@ -146,6 +147,11 @@ def track_summary(result, scenario, settings) -> dict:
         "max_sdot": stats.max_sdot,
         "closest_return_to_start": result.closest_return().to_dict(),
     }
+    passages = result.extra.get("branch_passages", [])
+    if passages:  # only runs with run.branch continue/switch that passed a Type B point
+        from sccli.branches.passage import passage_summary
+
+        summary["branch_passages"] = [passage_summary(result, p) for p in passages]
     if result.stall is not None:
         summary["stall"] = result.stall.to_dict()
     return summary
@@ -206,10 +212,21 @@ def track_tables(summary: dict):
         head.add_row(
             "closest return to start", f"t = {back['t']:.4g} s, |dq| = {back['distance']:.3g}"
         )
+    for p in summary.get("branch_passages", []):
+        head.add_row(
+            f"branch passage at t = {p['t']:.4g} s",
+            f"{p['kind']} {p['choice']}: branch {p['taken']['branch']} ({p['taken']['sign']:+d}),"
+            f" modes {p['modes_before']} -> {p['modes_after']}, step {p['step']:.3g},"
+            f" max |eta| through {p['max_eta_through']:.3g}"
+            + (f"; {p['note']}" if p["note"] else ""),
+        )
     events = Table(title="singular points passed", title_justify="left")
     for col in ("t (s)", "kind", "s", "chains", "sdot", "max |thetadot|", "measure"):
         events.add_column(col, justify="right", overflow="fold")
+    notes = Text()
     for e in summary["events"]:
+        if passage_note(e):
+            notes.append(f"t = {e['t']:.6f} s, {e['label']}: {passage_note(e)}\n")
         events.add_row(
             f"{e['t']:.6f}",
             e["label"],
@@ -219,7 +236,17 @@ def track_tables(summary: dict):
             f"{max(abs(x) for x in e['thetadot']):.4g}",
             f"{e['measure']:.2e}",
         )
-    return Group(head, events) if summary["events"] else head
+    return Group(head, events, notes) if summary["events"] else head
+
+
+def passage_note(e: dict) -> str:
+    """The note printed below the table for a passage: for a platform singularity (``P``)
+    the twist the platform can make with the motors locked, then the passage's own note."""
+    parts = [e.get("note", "")]
+    if "direction" in e:
+        twist = ", ".join(f"{x:.3g}" for x in e["direction"])
+        parts.insert(0, f"platform free along twist ({twist}), locked-motor torque unbounded")
+    return "; ".join(p for p in parts if p)
 
 
 def compare_dict(comparison, scenario) -> dict:
@@ -254,6 +281,10 @@ def compare_table(data: dict) -> Table:
         f" below {lim['damping_region']:g}"
     )
     first = data["first_singular_s"]
+    for row in data["methods"]:
+        for p in row.get("branch_passages", []):
+            caption += (f"\n{row['method']} at t = {p['t']:.4g} s: {p['kind']} {p['choice']},"
+                        f" modes {p['modes_before']} -> {p['modes_after']}")  # fmt: skip
     table = Table(title=f"{data['scenario']}: SC against resolved rate and DLS",
                   title_justify="left", caption=escape(caption))  # fmt: skip
     table.add_column("method", no_wrap=True)
