@@ -180,6 +180,7 @@ def test_streamed_memory_does_not_grow_with_the_run():
         ["track", "five_bar_paper", "--duration", "10000", "--plot"],
         ["track", "hexa_paper", "--rate", "1e6", "--integrator", "adaptive"],
         ["compare", "five_bar_paper", "--duration", "10000"],
+        ["animate", "hexa_paper", "--set", "run.rate=1e6", "--frames", "10"],
     ],
 )
 def test_runs_held_in_memory_are_refused_with_an_estimate(tmp_path, args, monkeypatch):
@@ -188,7 +189,8 @@ def test_runs_held_in_memory_are_refused_with_an_estimate(tmp_path, args, monkey
 
     for name in ("track.track", "track.track_stream", "compare.track"):
         monkeypatch.setattr(f"sccli.motion.{name}", must_not_run)
-    r = CliRunner().invoke(app, [*args, "--out", str(tmp_path)] if args[0] == "track" else args)
+    out = {"track": [str(tmp_path)], "animate": [str(tmp_path / "a.gif")]}.get(args[0])
+    r = CliRunner().invoke(app, [*args, "--out", *out] if out else args)
     assert r.exit_code == 2, r.output
     assert "GiB" in r.output and "in memory" in r.output and "Traceback" not in r.output
     assert list(tmp_path.iterdir()) == []

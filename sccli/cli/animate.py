@@ -51,6 +51,7 @@ def animate(
     """
     from rich.progress import Progress
 
+    from sccli.cli.track import check_memory
     from sccli.motion.track import track
     from sccli.report.animate import animate as render
 
@@ -71,6 +72,7 @@ def animate(
             )
         run = sc_.track_settings
         tol, near = sc_.tolerances
+        check_memory(run, sc_.mechanism.n, "scp animate")
     result = track(sc_.mechanism, sc_.path, sc_.q0, run, tol, near)
     if result.status == "failed" or len(result.t) < 2:
         fail(EXIT_COMPUTE, f"tracking {result.status}: {result.message}")
