@@ -163,7 +163,8 @@ def track(
             check_memory(run, sc_.mechanism.n, why, copies=2 if plot else 1)  # figures: a copy
         folder = output_dir(out_dir or Path("scp-out") / sc_.name)
     progress = LazyProgress(f"tracking {sc_.name}")
-    keep = Collect() if plot else None
+    # the figures and the branch passages' summaries need every sample; other runs stream
+    keep = Collect() if plot or branching(run) else None
     try:
         writer = TRAJECTORY_FORMATS[trajectory](folder, sc_.mechanism.n)
         sink = writer if keep is None else Tee(writer, keep)
@@ -173,6 +174,8 @@ def track(
                                       progress)  # fmt: skip
             finally:
                 progress.close()
+            if keep is not None:
+                result = TrackResult.join(result, keep.samples())
             summary = track_summary(result, sc_, run)
             paths = write_track(folder, writer, summary)
         except BaseException:
@@ -181,8 +184,7 @@ def track(
         if plot:
             from sccli.report.figures_track import plot_track
 
-            whole = TrackResult.join(result, keep.samples())
-            paths += [f.path for f in plot_track(sc_.mechanism, sc_.path, whole, folder,
+            paths += [f.path for f in plot_track(sc_.mechanism, sc_.path, result, folder,
                                                  plot_format).values()]  # fmt: skip
     except OSError as e:
         fail(EXIT_COMPUTE, f"cannot write to {folder}: {e.strerror or e}")
