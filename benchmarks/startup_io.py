@@ -4,7 +4,7 @@ Every figure is the median wall time of fresh ``python -m sccli ...`` processes 
 entry point does the same imports), with the peak resident memory of the long runs (from
 ``wait4``). ``--before DIR`` also runs each command with ``PYTHONPATH=DIR`` (a checkout of
 the code before the change, e.g. ``git archive main | tar -x -C DIR``), so before and after
-are measured side by side in one run on this shared, noisy machine.
+are measured side by side in one run on this shared, noisy machine (the two alternate).
 
     python benchmarks/startup_io.py [--quick] [--before DIR]
 
@@ -78,8 +78,13 @@ def _side(after: float, before: float | None, mib=None, mib_before=None) -> str:
 
 
 def _pair(args, runs, before):
-    after = median_process(args, runs)
-    then = median_process(args, runs, before) if before else (None, None)
+    """``(after, before)`` medians of ``median_process``; the before and after processes
+    alternate, so a change of the machine's load hits both alike."""
+    if not before:
+        return median_process(args, runs), (None, None)
+    got = [(process(args), process(args, before)) for _ in range(runs)]
+    after = statistics.median(g[0][0] for g in got), max(g[0][1] for g in got)
+    then = statistics.median(g[1][0] for g in got), max(g[1][1] for g in got)
     return after, then
 
 

@@ -228,8 +228,6 @@ def touch(param: Param, tau: float, xtol: float = XTOL) -> float:
         f = [p_det(param.at(x + k * h)) for k in (-2, -1, 1, 2)]
         return (f[0] - 8 * f[1] + 8 * f[2] - f[3]) / (12 * h)
 
-    from scipy.optimize import brentq
-
     for f in (lambda x: p_det(param.at(x)), slope):
         a, b = f(lo), f(hi)
         if a * b < 0:
