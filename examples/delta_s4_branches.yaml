@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../sccli/spec/scenario.schema.json
 # The Delta's lowest reachable point on its axis, (0, 0, -1.7623) m: all three chains fully
 # extended at once (arm and rod in line), an S4 point with a null space of dimension 3. A
 # vertical line through it keeps the three-fold symmetry: four branches cross there, with

@@ -8,6 +8,7 @@ from typing import Annotated
 import typer
 
 from sccli import __version__
+from sccli.cli.examples import epilog
 from sccli.cli.lazy import lazy_app
 
 #: The commands, in the order of ``scp --help``: name -> "module:function". Each module is
@@ -17,22 +18,32 @@ COMMANDS = {
     "classify": "sccli.cli.classify:classify",
     "track": "sccli.cli.track:track",
     "compare": "sccli.cli.track:compare",
-    "scenarios": "sccli.cli.catalog:scenarios",
-    "mechanisms": "sccli.cli.catalog:mechanisms",
+    "check": "sccli.cli.check:check",
     "map": "sccli.cli.map:map_command",
     "animate": "sccli.cli.animate:animate",
+    "scenarios": "sccli.cli.catalog:scenarios",
+    "mechanisms": "sccli.cli.catalog:mechanisms",
+    "validate": "sccli.cli.schema:validate",
+    "schema": "sccli.cli.schema:schema",
 }
 #: Settings shared by the app and its commands.
 SETTINGS = {
-    "add_completion": False,
     "pretty_exceptions_enable": False,
     "context_settings": {"help_option_names": ["-h", "--help"]},
     "rich_markup_mode": None,
 }
 
+
+def options(name: str, doc: str) -> dict:
+    """How a command is registered: its whole first docstring line as the summary `scp --help`
+    shows (click would cut it at the first full stop), its examples at the end of its help."""
+    return {"short_help": doc.split("\n", 1)[0], "epilog": epilog(name)}
+
+
 app = lazy_app(
     COMMANDS,
     SETTINGS,
+    options,
     name="scp",
     help="\b\nFind and classify every singularity a parallel robot meets along a path,\n"
     "and simulate tracking through them with the singularity-consistent method.",

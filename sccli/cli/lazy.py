@@ -28,11 +28,13 @@ def docstring(target: str) -> str:
     raise LookupError(f"{target}: no such function")
 
 
-def load(name: str, target: str, settings: dict):
-    """The click command for ``"module:function"``, built as ``app.command(name)`` would."""
+def load(name: str, target: str, settings: dict, options=None):
+    """The click command for ``"module:function"``, built as ``app.command(name, **options)``
+    would (``options(name, docstring) -> dict``)."""
     module, function = target.split(":")
-    single = typer.Typer(**settings)
-    single.command(name)(getattr(importlib.import_module(module), function))
+    single = typer.Typer(**{**settings, "add_completion": False})
+    extra = {} if options is None else options(name, docstring(target))
+    single.command(name, **extra)(getattr(importlib.import_module(module), function))
     return typer.main.get_command(single)
 
 
@@ -40,12 +42,13 @@ class LazyCommands(MutableMapping):
     """Commands by name: the lazy ones (name -> ``"module:function"``) are built on first
     access, so listing the names (for help or "Did you mean") imports nothing."""
 
-    def __init__(self, lazy: Mapping[str, str], settings: dict, loaded: dict):
+    def __init__(self, lazy: Mapping[str, str], settings: dict, loaded: dict, options=None):
         self.lazy, self.settings, self.loaded = dict(lazy), settings, dict(loaded)
+        self.options = options
 
     def __getitem__(self, name: str):
         if name not in self.loaded and name in self.lazy:
-            self.loaded[name] = load(name, self.lazy[name], self.settings)
+            self.loaded[name] = load(name, self.lazy[name], self.settings, self.options)
         return self.loaded[name]
 
     def __setitem__(self, name: str, command) -> None:
@@ -67,7 +70,9 @@ class LazyCommands(MutableMapping):
         if name in self.loaded:
             command = self.loaded[name]
         else:
-            command = TyperCommand(name, help=docstring(self.lazy[name]))
+            doc = docstring(self.lazy[name])
+            extra = {} if self.options is None else self.options(name, doc)
+            command = TyperCommand(name, help=doc, **extra)
         return None if command.hidden else command.get_short_help_str(limit)
 
 
@@ -79,10 +84,12 @@ class LazyGroup(TyperGroup):
     LAZY: Mapping[str, str] = {}
     #: Typer settings of the single-command apps the commands are built with.
     SETTINGS: dict = {}
+    #: ``options(name, docstring) -> dict``: keyword arguments of ``app.command``, or None.
+    OPTIONS = None
 
     def __init__(self, **attrs):
         super().__init__(**attrs)
-        self.commands = LazyCommands(self.LAZY, self.SETTINGS, self.commands)
+        self.commands = LazyCommands(self.LAZY, self.SETTINGS, self.commands, self.OPTIONS)
 
     def list_commands(self, ctx) -> list[str]:
         return list(self.commands)
@@ -97,10 +104,11 @@ class LazyGroup(TyperGroup):
                 formatter.write_dl(rows)
 
 
-def lazy_app(commands: Mapping[str, str], settings: dict, **options) -> typer.Typer:
+def lazy_app(commands: Mapping[str, str], settings: dict, options=None, **app) -> typer.Typer:
     """A :class:`typer.Typer` whose ``commands`` (name -> ``"module:function"``) load lazily.
 
-    ``settings`` apply to the app and to every command's (``add_completion``, ...);
-    ``options`` (``name``, ``help``, ...) to the app alone."""
-    group = type("Group", (LazyGroup,), {"LAZY": dict(commands), "SETTINGS": dict(settings)})
-    return typer.Typer(cls=group, **settings, **options)
+    ``settings`` apply to the app and to every command's (``context_settings``, ...);
+    ``options(name, docstring) -> dict`` gives each command's ``app.command`` keywords
+    (``short_help``, ``epilog``); ``app`` (``name``, ``help``, ...) is for the app alone."""
+    attrs = {"LAZY": dict(commands), "SETTINGS": dict(settings), "OPTIONS": staticmethod(options)}
+    return typer.Typer(cls=type("Group", (LazyGroup,), attrs), **settings, **app)

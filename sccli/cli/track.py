@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import math
-import time
 from pathlib import Path
 from typing import Annotated
 
@@ -16,17 +14,23 @@ from sccli.cli.common import (
     PlotOption,
     ScenarioArg,
     SetOption,
+    check_format,
     check_plot_format,
+    default_folder,
     echo_raw,
-    err,
     fail,
+    format_option,
     out,
     output_dir,
+    quiet_option,
     user_errors,
+    verbose_option,
+    wrote,
 )
+from sccli.cli.progress import LazyProgress
 from sccli.motion.integrate import INTEGRATORS
 from sccli.report.files import to_json
-from sccli.spec import SpecError, load_scenario
+from sccli.spec import SpecError
 
 Duration = Annotated[float, typer.Option("--duration", help="Seconds (run.duration).")]
 Gain = Annotated[
@@ -36,7 +40,7 @@ Rate = Annotated[float, typer.Option("--rate", help="Control rate in Hz (run.rat
 Integrator = Annotated[
     str, typer.Option("--integrator", help=f"One of: {', '.join(INTEGRATORS)} (run.integrator).")
 ]
-Format = Annotated[str, typer.Option("--format", "-f", help="Output format: table or json.")]
+Format = Annotated[str, format_option()]
 Trajectory = Annotated[
     str,
     typer.Option(
@@ -46,47 +50,12 @@ Trajectory = Annotated[
     ),
 ]
 #: Runs whose samples must all be held in memory (``--plot``, ``compare``, ``animate``, the
-#: adaptive integrator) are refused above this estimate; plain ``track`` runs stream.
+#: adaptive integrator, ``run.branch``) are refused above this estimate; ``track`` streams.
 MEMORY_BUDGET = 2 * 1024**3
 
 
-class LazyProgress:
-    """A ``progress(fraction)`` callback that shows a bar only once a run takes over 1 s."""
-
-    def __init__(self, label: str, delay: float = 1.0):
-        self.label, self.delay, self.start = label, delay, time.perf_counter()
-        self.bar = self.task = None
-
-    def __call__(self, fraction: float) -> None:
-        if self.bar is None:
-            if time.perf_counter() - self.start < self.delay or not err.is_terminal:
-                return
-            from rich.progress import Progress
-
-            self.bar = Progress(console=err, transient=True)
-            self.bar.start()
-            self.task = self.bar.add_task(self.label, total=1.0)
-        self.bar.update(self.task, completed=fraction)
-
-    def close(self) -> None:
-        if self.bar is not None:
-            self.bar.stop()
-
-
-def _load(scenario: str, sets: list[str], **run):
-    """Scenario and validated run settings, with the run options applied as ``--set``s."""
-    sets = list(sets or [])
-    if run.get("b") is not None:
-        first = load_scenario(scenario, sets)
-        key = "run.b.value" if isinstance(first.run.value.get("b"), dict) else "run.b"
-        sets.append(f"{key}={run.pop('b')!r}")
-    sets += [f"run.{k}={v}" for k, v in run.items() if v is not None]
-    sc_ = load_scenario(scenario, sets)
-    return sc_, sc_.track_settings, sc_.tolerances
-
-
 class Tee:
-    """A sink that hands each chunk to several sinks."""
+    """A sink that hands each chunk of samples to several sinks."""
 
     def __init__(self, *sinks):
         self.sinks = sinks
@@ -111,9 +80,11 @@ def check_memory(run, n: int, why: str, copies: int = 1) -> None:
         )
 
 
-def _check_format(fmt: str) -> None:
-    if fmt not in ("table", "json"):
-        raise SpecError(f"--format: expected table or json, got {fmt!r}")
+def _load(scenario: str, sets: list[str], **run):
+    """Scenario with the run options applied as ``--set run.<name>=...``."""
+    from sccli.api import with_run
+
+    return with_run(scenario, sets or [], **run)
 
 
 def track(
@@ -126,7 +97,10 @@ def track(
     rate: Rate = None,
     integrator: Integrator = None,
     out_dir: Annotated[
-        Path, typer.Option("--out", help="Output folder [default: ./scp-out/<scenario>].")
+        Path,
+        typer.Option(
+            "--out", "-o", metavar="DIR", help="Output folder [default: ./scp-out/<scenario>]."
+        ),
     ] = None,
     max_error: Annotated[
         float,
@@ -134,65 +108,84 @@ def track(
     ] = None,
     fmt: Format = "table",
     trajectory: Trajectory = "csv",
+    quiet: Annotated[bool, quiet_option()] = False,
+    verbose: Annotated[
+        bool, verbose_option("Also print the settings and each singular point's note.")
+    ] = False,
     plot: PlotOption = False,
     plot_format: PlotFormatOption = "png",
     sets: SetOption = None,
 ) -> None:
-    """Simulate singularity-consistent tracking (paper eq. 19) and write its trajectory.
+    """Simulate SC tracking (paper eq. 19) and write the trajectory.
 
     Writes trajectory.csv (or .npz) and summary.json under --out (with --plot, also the
-    figures). The samples are written as the run goes, so a long run needs little memory."""
+    figures), the samples as the run goes; prints the run's figures and the singular points
+    passed (-f csv: those as CSV)."""
+    from sccli.api import Tracking, stream_track
     from sccli.motion.integrate import STREAMED
     from sccli.motion.samples import Collect
-    from sccli.motion.track import TrackResult, branching, track_stream
-    from sccli.report.trajectory import TRAJECTORY_FORMATS, track_summary, track_tables, write_track
+    from sccli.motion.track import TrackResult, branching
+    from sccli.report.trajectory import (
+        TRAJECTORY_FORMATS,
+        passages_sheet,
+        track_line,
+        track_tables,
+        write_track,
+    )
 
     with user_errors():
-        _check_format(fmt)
-        if trajectory not in TRAJECTORY_FORMATS:
-            raise SpecError(f"--trajectory: expected csv or npz, got {trajectory!r}")
+        check_format(fmt)
         plot_format = check_plot_format(plot_format, plot)
         if max_error is not None and not max_error > 0:
             raise SpecError(f"--max-error: expected a positive number, got {max_error:g}")
-        sc_, run, (tol, near) = _load(
+        sc_ = _load(
             scenario, sets, duration=duration, b=b, gain=gain, rate=rate, integrator=integrator
         )
+        run = sc_.track_settings
+        if trajectory not in TRAJECTORY_FORMATS:
+            raise SpecError(f"--trajectory: expected csv or npz, got {trajectory!r}")
         if plot or run.integrator not in STREAMED or branching(run):
             why = ("--plot" if plot else f"the {run.integrator} integrator"
                    if run.integrator not in STREAMED else "run.branch")  # fmt: skip
             check_memory(run, sc_.mechanism.n, why, copies=2 if plot else 1)  # figures: a copy
-        folder = output_dir(out_dir or Path("scp-out") / sc_.name)
-    progress = LazyProgress(f"tracking {sc_.name}")
+        folder = output_dir(out_dir or default_folder(sc_.name))
     # the figures and the branch passages' summaries need every sample; other runs stream
     keep = Collect() if plot or branching(run) else None
-    try:
-        writer = TRAJECTORY_FORMATS[trajectory](folder, sc_.mechanism.n)
-        sink = writer if keep is None else Tee(writer, keep)
+    with LazyProgress(f"tracking {sc_.name}", after="finding the singular points") as progress:
         try:
+            writer = TRAJECTORY_FORMATS[trajectory](folder, sc_.mechanism.n)
             try:
-                result = track_stream(sc_.mechanism, sc_.path, sc_.q0, run, sink, tol, near,
-                                      progress)  # fmt: skip
-            finally:
-                progress.close()
-            if keep is not None:
-                result = TrackResult.join(result, keep.samples())
-            summary = track_summary(result, sc_, run)
-            paths = write_track(folder, writer, summary)
-        except BaseException:
-            writer.discard()
-            raise
-        if plot:
-            from sccli.report.figures_track import plot_track
+                tracking = stream_track(sc_, writer if keep is None else Tee(writer, keep),
+                                        progress)  # fmt: skip
+                result = tracking.result
+                if keep is not None:
+                    result = TrackResult.join(result, keep.samples())
+                    tracking = Tracking(tracking.scenario, tracking.settings, result)
+                summary = tracking.to_dict()
+                progress.stage(f"writing {folder / writer.name}")
+                paths = write_track(folder, writer, summary)
+            except BaseException:
+                writer.discard()
+                raise
+            if plot:
+                from sccli.report.figures_track import plot_track
 
-            paths += [f.path for f in plot_track(sc_.mechanism, sc_.path, result, folder,
-                                                 plot_format).values()]  # fmt: skip
-    except OSError as e:
-        fail(EXIT_COMPUTE, f"cannot write to {folder}: {e.strerror or e}")
+                progress.stage(f"drawing the figures into {folder}")
+                paths += [f.path for f in plot_track(sc_.mechanism, sc_.path, result, folder,
+                                                     plot_format).values()]  # fmt: skip
+        except OSError as e:
+            progress.close()
+            fail(EXIT_COMPUTE, f"cannot write to {folder}: {e.strerror or e}")
     if fmt == "json":
         echo_raw(to_json(summary))
+    elif fmt == "csv":
+        echo_raw(passages_sheet(summary["events"], notes=True).csv())
+    elif quiet:
+        out.print(track_line(summary), markup=False)
     else:
-        out.print(track_tables(summary))
-        out.print(f"wrote {', '.join(map(str, paths))}")
+        out.print(track_tables(summary, out.width, verbose))
+    if not quiet:
+        wrote(paths)
     if not result.success:
         fail(EXIT_COMPUTE, f"tracking {result.status}: {result.message}")
     if max_error is not None:
@@ -230,46 +223,44 @@ def compare(
         float, typer.Option("--ramp", help="Seconds of the baselines' quintic start ramp.")
     ] = 1.0,
     fmt: Format = "table",
+    quiet: Annotated[bool, quiet_option("Print one line per method.")] = False,
+    verbose: Annotated[bool, verbose_option("Also print how each failing method failed.")] = False,
     sets: SetOption = None,
 ) -> None:
-    """Compare SC with resolved-rate and damped-least-squares tracking of the same path."""
-    from sccli.motion.baselines import Limits
-    from sccli.motion.compare import compare as run_compare
-    from sccli.report.trajectory import compare_dict, compare_table
+    """Compare SC with resolved-rate and damped-least-squares tracking.
 
-    options = {
-        "--joint-speed-limit": joint_speed_limit,
-        "--path-tol": path_tol,
-        "--damping": damping,
-        "--damping-region": damping_region,
-    }
+    All three track the same path with the same duration, rate, gain and integrator; the
+    baselines follow the time law a user would command (see the table's caption).
+    """
+    from sccli.api import compare_limits, run_compare
+    from sccli.report.trajectory import compare_sheet
+
     with user_errors():
-        _check_format(fmt)
-        for name, value in options.items():
-            if not 0 < value < math.inf:
-                raise SpecError(f"{name}: expected a positive finite number, got {value:g}")
-        if not 0 <= ramp < math.inf:
-            raise SpecError(f"--ramp: expected a finite number >= 0, got {ramp:g}")
-        sc_, run, (tol, near) = _load(
-            scenario, sets, duration=duration, gain=gain, rate=rate, integrator=integrator
-        )
-        check_memory(run, sc_.mechanism.n, "scp compare", copies=3)
-        if ramp >= run.duration:
-            raise SpecError(
-                f"--ramp: the start ramp ({ramp:g} s) must be shorter than the run"
-                f" ({run.duration:g} s)"
-            )
-    limits = Limits(joint_speed_limit, path_tol, damping, damping_region, ramp)
-    progress = LazyProgress(f"comparing on {sc_.name}")
-    try:
-        comparison = run_compare(sc_.mechanism, sc_.path, sc_.q0, run, limits, tol, near, progress)
-    finally:
-        progress.close()
-    data = compare_dict(comparison, sc_)
+        check_format(fmt)
+        sc_ = _load(scenario, sets, duration=duration, gain=gain, rate=rate, integrator=integrator)
+        check_memory(sc_.track_settings, sc_.mechanism.n, "scp compare", copies=3)
+        limits = compare_limits(
+            sc_, "--", joint_speed_limit=joint_speed_limit, path_tol=path_tol, damping=damping,
+            damping_region=damping_region, ramp=ramp,
+        )  # fmt: skip
+    with LazyProgress(f"comparing on {sc_.name}", after="assessing the runs") as progress:
+        comparison = run_compare(sc_, limits, progress)
+    data = comparison.to_dict()
+    sheet = compare_sheet(data)
     if fmt == "json":
         echo_raw(to_json(data))
+    elif fmt == "csv":
+        echo_raw(sheet.csv())
+    elif quiet:
+        for row in sheet.rows:
+            out.print(f"{row[0]}: passed S1 {'yes' if row[4] else 'no'}; failure {row[5]}",
+                      markup=False)  # fmt: skip
     else:
-        out.print(compare_table(data))
+        out.print(sheet.render(out.width))
+    if verbose and fmt == "table":
+        for row in data["methods"]:
+            if row["failure"] is not None:
+                out.print(f"{row['method']}: {row['failure']['detail']}", markup=False)
     sc_run = comparison.runs[0]
     if not sc_run.success:
         fail(EXIT_COMPUTE, f"SC tracking {sc_run.status}: {sc_run.message}")

@@ -118,21 +118,23 @@ def to_json(data) -> str:
     it, set by whoever made the value None; a non-finite number nobody explained gets
     ``KEY_reason: "not a finite number (nan)"``.
     """
-    return json.dumps(_plain(data), indent=2) + "\n"
+    return json.dumps(plain(data), indent=2) + "\n"
 
 
-def _plain(x):
+def plain(x):
+    """``x`` as plain JSON values: numpy arrays and numbers converted, non-finite as None
+    (with a ``KEY_reason`` beside it, see :func:`to_json`)."""
     if isinstance(x, dict):
-        out = {str(k): _plain(v) for k, v in x.items()}
+        out = {str(k): plain(v) for k, v in x.items()}
         for k, v in x.items():
             unexplained = f"{k}_reason" not in out and "reason" not in out
             if unexplained and isinstance(v, (float, np.floating)) and not np.isfinite(v):
                 out[f"{k}_reason"] = f"not a finite number ({float(v)})"
         return out
     if isinstance(x, (list, tuple)):
-        return [_plain(v) for v in x]
+        return [plain(v) for v in x]
     if isinstance(x, np.ndarray):
-        return _plain(x.tolist())
+        return plain(x.tolist())
     if isinstance(x, (np.integer,)):
         return int(x)
     if isinstance(x, (float, np.floating)):
