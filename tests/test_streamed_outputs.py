@@ -21,6 +21,14 @@ from sccli.spec import load_scenario
 STALL = ["path={type: line, start: [0.8, -0.12], angle: 0}", "start={modes: [1, 1]}"]
 
 
+@pytest.fixture(autouse=True)
+def numpy_path(monkeypatch):
+    """Bitwise comparisons run on the numpy path: once numba is loaded (by another test), the
+    compiled batched kernels are chosen by batch size, and a chunk's size then decides which
+    of two paths (agreeing to 1e-12, tests/test_kernels.py) computes it."""
+    monkeypatch.setenv("SCCLI_KERNELS", "numpy")
+
+
 def scenario(duration, sets=()):
     return load_scenario("five_bar_paper", [f"run.duration={duration}", *sets])
 
@@ -194,3 +202,16 @@ def test_runs_held_in_memory_are_refused_with_an_estimate(tmp_path, args, monkey
     assert r.exit_code == 2, r.output
     assert "GiB" in r.output and "in memory" in r.output and "Traceback" not in r.output
     assert list(tmp_path.iterdir()) == []
+
+
+def test_chunked_run_on_the_compiled_kernels_agrees_to_1e12(monkeypatch):
+    pytest.importorskip("numba")
+    monkeypatch.setenv("SCCLI_KERNELS", "numba")
+    sc_ = scenario(6)
+    whole = track(sc_.mechanism, sc_.path, sc_.q0, sc_.track_settings)
+    run, keep = streamed(sc_, 700)
+    got = keep.samples()
+    for name in ARRAYS:
+        np.testing.assert_allclose(getattr(got, name), getattr(whole, name), rtol=0, atol=1e-12)
+    assert [e.point.label for e in run.events] == [e.point.label for e in whole.events]
+    assert np.allclose([e.t for e in run.events], [e.t for e in whole.events], atol=1e-9)

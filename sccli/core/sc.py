@@ -99,7 +99,16 @@ class Linearization:
 
 
 def linearize(mechanism, path, q) -> Linearization:
-    """Evaluate ``eta`` and its derivatives at ``q = (s, theta)``, shape ``(..., n+1)``."""
+    """Evaluate ``eta`` and its derivatives at ``q = (s, theta)``, shape ``(..., n+1)``.
+
+    When numba is already loaded and the compiled kernels cover the mechanism and path, they
+    evaluate it (:func:`sccli.kernels.batched.linearize`, the same numbers to about 1e-15).
+    """
+    from sccli.kernels.batched import linearize as compiled_linearize
+
+    fast = compiled_linearize(mechanism, path, q)
+    if fast is not None:
+        return fast
     q = np.asarray(q, dtype=float)
     s, theta = q[..., 0], q[..., 1:]
     pose, tangent = path.gamma(s), path.tangent(s)
@@ -194,7 +203,16 @@ class Measures:
 
 
 def measures(lin: Linearization) -> Measures:
-    """Compute the scale-free measures of a :class:`Linearization`."""
+    """Compute the scale-free measures of a :class:`Linearization`.
+
+    A large diagonal batch goes to the compiled kernel when numba is already loaded
+    (:func:`sccli.kernels.batched.measures`, the same numbers to about 1e-15).
+    """
+    from sccli.kernels.batched import measures as compiled_measures
+
+    fast = compiled_measures(lin)
+    if fast is not None:
+        return fast
     w = lin.twist_weights
     row = np.maximum(np.linalg.norm(lin.d_pose / w, axis=-1), 1e-300)  # |D_p phi_i|
     speed = np.maximum(np.linalg.norm(lin.tangent * w, axis=-1), 1e-300)  # |gamma'|

@@ -27,6 +27,8 @@ from sccli.core import sc
 from sccli.core.text import vector
 from sccli.curve.events import polish_type_b
 from sccli.curve.trace import Curve
+from sccli.kernels.batched import profile_values
+from sccli.kernels.integrate import compiled_rk4, compiled_rk4_chunks
 from sccli.motion.controller import sc_field, sc_rate
 from sccli.motion.integrate import CHUNK, CHUNKED, INTEGRATORS, Integration, in_chunks, steps
 from sccli.motion.kernels import point_kernel
@@ -223,7 +225,8 @@ def track(mechanism, path, q0, run, tol=sc.TOL, near_tol=sc.NEAR_TOL, progress=N
         Classification tolerances for the events (see :mod:`sccli.core.sc`).
     progress : callable(fraction) or None
     fast : bool
-        Use a float kernel from :data:`sccli.motion.kernels.KERNELS` when one fits.
+        Use the compiled RK4 of :mod:`sccli.kernels` where it covers the mechanism and wins,
+        else a float kernel from :data:`sccli.motion.kernels.KERNELS` when one fits.
 
     Returns
     -------
@@ -254,14 +257,19 @@ def track_stream(
     """
     kernel = point_kernel(mechanism, path, fast)
     f = sc_field(kernel, run.b, run.gain, run.normalize, mechanism.diagonal)
-    branch = _branch_run(mechanism, path, q0, run, kernel, f, progress, tol, chunk)
-    if branch is None:
-        chunks = CHUNKED[run.integrator](
-            f, q0, run.duration, run.rate, _range_stop(path), progress, chunk=chunk,
-            rtol=run.rtol, atol=run.atol,
-        )  # fmt: skip
-    else:
+    branch = _branch_run(mechanism, path, q0, run, kernel, f, progress, tol, chunk, fast)
+    if branch is not None:
         chunks = branch.chunks
+    else:  # the compiled RK4 where it covers the mechanism and wins, else the float loop
+        stop = _range_stop(path)
+        chunks = (
+            compiled_rk4_chunks(mechanism, path, q0, run, stop, progress, chunk) if fast else None
+        )
+        if chunks is None:
+            chunks = CHUNKED[run.integrator](
+                f, q0, run.duration, run.rate, stop, progress, chunk=chunk, rtol=run.rtol,
+                atol=run.atol,
+            )  # fmt: skip
     periods = periods_of(mechanism, path)
     stats, found, tail = RunStats(run.transient, periods), [], None
     stall, nu_max, last = None, 0.0, None
@@ -276,7 +284,9 @@ def track_stream(
             stall = old + int(low[0])
             cut = slice(0, stall + 1)
             t, q, lin, m = t[cut], q[cut], _take(lin, cut), _cut(m, cut)
-        b = np.array([run.b(float(x)) for x in t[old:]])
+        b = profile_values(run.b, t[old:])
+        if b is None:
+            b = np.array([run.b(float(x)) for x in t[old:]])
         if branch is not None:  # b's sign after each branch passage
             b = b * branch.sign[stats.samples : stats.samples + len(b)]
         new = slice(old, None)
@@ -342,16 +352,20 @@ def branching(run) -> bool:
     return any(c != "stall" for c in getattr(run, "branch", ("stall",)))
 
 
-def _branch_run(mechanism, path, q0, run, kernel, f, progress, tol, chunk) -> _Branched | None:
-    """The whole run with its branch passages (:func:`branching`), or None when it has none."""
+def _branch_run(mechanism, path, q0, run, kernel, f, progress, tol, chunk, fast=True):
+    """The whole run with its branch passages (:func:`branching`, a :class:`_Branched`), or
+    None when it has none. A passage resumes with the float kernel after a compiled run."""
     if not branching(run):
         return None
     from sccli.branches.passage import pass_branches
 
     integrate = INTEGRATORS[run.integrator]
-    sol = integrate(
-        f, q0, run.duration, run.rate, _range_stop(path), progress, rtol=run.rtol, atol=run.atol
-    )
+    sol = compiled_rk4(mechanism, path, q0, run, _range_stop(path), progress) if fast else None
+    if sol is None:
+        sol = integrate(
+            f, q0, run.duration, run.rate, _range_stop(path), progress, rtol=run.rtol,
+            atol=run.atol,
+        )  # fmt: skip
     resume = _resumer(kernel, path, run, integrate, mechanism.diagonal)
     t, q, sign, end, text, passages, note = pass_branches(mechanism, path, run, sol.t, sol.q,
                                                           resume, tol)  # fmt: skip
@@ -445,4 +459,5 @@ def _range_stop(path):
             return f"s = {q[0]:.6g} left the path's s_range [{lo:g}, {hi:g}] at t = {t:.6g} s"
         return None
 
+    stop.bounds = (lo, hi)
     return stop

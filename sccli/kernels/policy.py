@@ -1,0 +1,72 @@
+"""When the compiled kernels pay for themselves (measured break-even, see the benchmarks)."""
+
+from __future__ import annotations
+
+import importlib.util
+import os
+import sys
+from functools import cache
+from pathlib import Path
+
+#: Environment variable that forces the choice: ``numpy``, ``numba`` or ``auto``.
+ENV = "SCCLI_KERNELS"
+#: The numpy seconds above which a process with a warm cache wins by loading numba. Loading
+#: costs about 0.9 s (0.4 s import, 0.5 s first cached call, on a quiet 2-core machine), but
+#: the compiled run also skips the numpy post-processing; the measured break-even is a
+#: five-bar track of about 11 s (22,000 chain-steps, ``benchmarks/kernels_bench.py
+#: --break-even``), i.e. 0.33 s of estimated numpy RK4 time.
+LOAD_COST = 0.33
+#: The same with an empty cache: compiling every kernel once costs 30 s on the loaded 2-core
+#: machine (load average 5), about 15 s quiet; later processes load the cache.
+COMPILE_COST = 15.0
+#: Once numba is loaded in the process, work above this (s) runs compiled (call overhead).
+LOADED_COST = 1e-3
+
+
+@cache
+def available() -> bool:
+    """numba can be imported (without importing it)."""
+    return importlib.util.find_spec("numba") is not None
+
+
+def choice() -> str:
+    value = os.environ.get(ENV, "auto").strip().lower()
+    return value if value in ("numpy", "numba", "auto") else "auto"
+
+
+def cached() -> bool:
+    """The compiled functions are in numba's on-disk cache (no compile on first call): next to
+    the source, or under ``NUMBA_CACHE_DIR`` when that is set. Unsure means no (the policy
+    then assumes the compile cost, which only makes it keep numpy longer)."""
+    index = f"compiled.*.py{sys.version_info.major}{sys.version_info.minor}.nbi"
+    custom = os.environ.get("NUMBA_CACHE_DIR")
+    if custom:
+        return any(Path(custom).glob(f"**/{index}"))
+    return any((Path(__file__).resolve().parent / "__pycache__").glob(index))
+
+
+def use_compiled(numpy_seconds: float) -> bool:
+    """Use the compiled path for work the numpy path would do in ``numpy_seconds``."""
+    mode = choice()
+    if mode == "numpy" or not available():
+        return False
+    if mode == "numba":
+        return True
+    if loaded():
+        return numpy_seconds > LOADED_COST
+    return numpy_seconds > (LOAD_COST if cached() else COMPILE_COST)
+
+
+def loaded() -> bool:
+    """The compiled kernels are already imported in this process (numba's cost is paid)."""
+    return "sccli.kernels.compiled" in sys.modules
+
+
+def warm(numpy_seconds: float) -> bool:
+    """Load the compiled kernels now if work of ``numpy_seconds`` in all (a batch of cases
+    each too short to pay for them alone) pays for them; True when they are loaded."""
+    if use_compiled(numpy_seconds):
+        import sccli.kernels.compiled  # noqa: F401
+
+        return True
+    return False
