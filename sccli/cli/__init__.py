@@ -2,25 +2,52 @@
 
 from __future__ import annotations
 
-import inspect
 import signal
 from typing import Annotated
 
 import typer
 
 from sccli import __version__
-from sccli.cli import animate, catalog, check, classify, schema, show, track
-from sccli.cli import map as map_cli
 from sccli.cli.examples import epilog
+from sccli.cli.lazy import lazy_app
 
-app = typer.Typer(
+#: The commands, in the order of ``scp --help``: name -> "module:function". Each module is
+#: imported only when its command runs (or shows its help), so ``scp --help`` stays instant.
+COMMANDS = {
+    "show": "sccli.cli.show:show",
+    "classify": "sccli.cli.classify:classify",
+    "track": "sccli.cli.track:track",
+    "compare": "sccli.cli.track:compare",
+    "check": "sccli.cli.check:check",
+    "map": "sccli.cli.map:map_command",
+    "animate": "sccli.cli.animate:animate",
+    "scenarios": "sccli.cli.catalog:scenarios",
+    "mechanisms": "sccli.cli.catalog:mechanisms",
+    "validate": "sccli.cli.schema:validate",
+    "schema": "sccli.cli.schema:schema",
+}
+#: Settings shared by the app and its commands.
+SETTINGS = {
+    "pretty_exceptions_enable": False,
+    "context_settings": {"help_option_names": ["-h", "--help"]},
+    "rich_markup_mode": None,
+}
+
+
+def options(name: str, doc: str) -> dict:
+    """How a command is registered: its whole first docstring line as the summary `scp --help`
+    shows (click would cut it at the first full stop), its examples at the end of its help."""
+    return {"short_help": doc.split("\n", 1)[0], "epilog": epilog(name)}
+
+
+app = lazy_app(
+    COMMANDS,
+    SETTINGS,
+    options,
     name="scp",
     help="\b\nFind and classify every singularity a parallel robot meets along a path,\n"
     "and simulate tracking through them with the singularity-consistent method.",
     no_args_is_help=True,
-    pretty_exceptions_enable=False,
-    context_settings={"help_option_names": ["-h", "--help"]},
-    rich_markup_mode=None,
 )
 
 
@@ -38,27 +65,6 @@ def _root(
     ] = False,
 ) -> None:
     """Singularities of parallel robots along a path (see the app's help)."""
-
-
-def command(function, name: str | None = None) -> None:
-    """Register a command: its whole first docstring line as the summary `scp --help` shows
-    (click would cut it at the first full stop), its examples at the end of its help."""
-    name = name or function.__name__
-    summary = inspect.getdoc(function).split("\n", 1)[0]
-    app.command(name, short_help=summary, epilog=epilog(name))(function)
-
-
-command(show.show)
-command(classify.classify)
-command(track.track)
-command(track.compare)
-command(check.check)
-command(map_cli.map_command, "map")
-command(animate.animate)
-command(catalog.scenarios)
-command(catalog.mechanisms)
-command(schema.validate)
-command(schema.schema)
 
 
 def main() -> None:

@@ -67,6 +67,7 @@ def animate(
     ones in a 3-D view.
     """
     from sccli.api import run_track
+    from sccli.cli.track import check_memory
     from sccli.report.animate import animate as render
 
     with user_errors():
@@ -85,6 +86,7 @@ def animate(
                 f"{sc_.source}: mechanism: animate draws the legs, and a {sc_.mechanism.kind!r}"
                 " mechanism has no leg geometry to draw (use scp track --plot for its histories)"
             )
+        check_memory(sc_.track_settings, sc_.mechanism.n, "scp animate")
     began = time.perf_counter()
     with LazyProgress(f"simulating {sc_.name}", after="finding the singular points") as bar:
         result = run_track(sc_, bar).result

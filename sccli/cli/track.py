@@ -42,6 +42,43 @@ Integrator = Annotated[
     str, typer.Option("--integrator", help=f"One of: {', '.join(INTEGRATORS)} (run.integrator).")
 ]
 Format = Annotated[str, format_option()]
+Trajectory = Annotated[
+    str,
+    typer.Option(
+        "--trajectory",
+        help="Trajectory file format: csv (trajectory.csv) or npz (trajectory.npz, numpy"
+        " arrays; smaller and faster for long runs).",
+    ),
+]
+#: Runs whose samples must all be held in memory (``--plot``, ``compare``, ``animate``, the
+#: adaptive integrator, ``run.branch``) are refused above this estimate; ``track`` streams.
+MEMORY_BUDGET = 2 * 1024**3
+
+
+class Tee:
+    """A sink that hands each chunk of samples to several sinks."""
+
+    def __init__(self, *sinks):
+        self.sinks = sinks
+
+    def write(self, samples) -> None:
+        for sink in self.sinks:
+            sink.write(samples)
+
+
+def check_memory(run, n: int, why: str, copies: int = 1) -> None:
+    """Refuse (a usage error) a run whose samples held in memory would exceed
+    :data:`MEMORY_BUDGET`; the message gives the estimate and what to do instead."""
+    from sccli.motion.track import memory_estimate
+
+    need = copies * memory_estimate(run, n)
+    if need > MEMORY_BUDGET:
+        raise SpecError(
+            f"{why} holds the whole run in memory: {run.duration:g} s at {run.rate:g} Hz would"
+            f" need about {need / 1024**3:.1f} GiB (limit {MEMORY_BUDGET / 1024**3:.0f} GiB);"
+            " shorten run.duration, lower run.rate, or run `scp track` without --plot and with"
+            " the rk4 integrator, which streams its samples"
+        )
 
 
 def _load(scenario: str, sets: list[str], **run):
@@ -101,6 +138,7 @@ def track(
         typer.Option("--max-error", help="Exit 1 when max |eta| after the transient exceeds X."),
     ] = None,
     fmt: Format = "table",
+    trajectory: Trajectory = "csv",
     quiet: Annotated[bool, quiet_option()] = False,
     verbose: Annotated[
         bool, verbose_option("Also print the settings and each singular point's note.")
@@ -122,13 +160,21 @@ def track(
 ) -> None:
     """Simulate SC tracking (paper eq. 19) and write the trajectory.
 
-    Writes trajectory.csv and summary.json under --out (with --plot, also the figures);
-    prints the run's figures and the singular points passed (-f csv: those as CSV)."""
-    from sccli.api import run_track
+    Writes trajectory.csv (or .npz) and summary.json under --out (with --plot, also the
+    figures), the samples as the run goes; prints the run's figures and the singular points
+    passed (-f csv: those as CSV)."""
+    from sccli.api import Tracking, stream_track
+    from sccli.motion.integrate import STREAMED
+    from sccli.motion.samples import Collect
+    from sccli.motion.track import TrackResult, branching
     from sccli.report import torques as tor
-    from sccli.report.figures_torque import plot_torques
-    from sccli.report.figures_track import plot_track
-    from sccli.report.trajectory import passages_sheet, track_line, track_tables, write_track
+    from sccli.report.trajectory import (
+        TRAJECTORY_FORMATS,
+        passages_sheet,
+        track_line,
+        track_tables,
+        write_track,
+    )
 
     with user_errors():
         check_format(fmt)
@@ -143,25 +189,50 @@ def track(
         dynamics = dynamics or run.dynamics or limits is not None
         if dynamics:
             check_dynamics(sc_)
+        if trajectory not in TRAJECTORY_FORMATS:
+            raise SpecError(f"--trajectory: expected csv or npz, got {trajectory!r}")
+        whole = {"--plot": plot, "--dynamics": dynamics, "run.branch": branching(run),
+                 f"the {run.integrator} integrator": run.integrator not in STREAMED}  # fmt: skip
+        if any(whole.values()):
+            why = next(k for k, v in whole.items() if v)
+            check_memory(run, sc_.mechanism.n, why, copies=2 if plot or dynamics else 1)
         folder = output_dir(out_dir or default_folder(sc_.name))
+    # the figures, the torques and the branch passages' summaries need every sample (the
+    # torques are written with them, after the run); other runs stream
+    keep = Collect() if plot or dynamics or branching(run) else None
+    torques = None
     with LazyProgress(f"tracking {sc_.name}", after="finding the singular points") as progress:
-        tracking = run_track(sc_, progress)
-        result, summary = tracking.result, tracking.to_dict()
-        torques = extra = None
-        if dynamics:
-            progress.stage("computing the motor torques")
-            torques, verdicts, summary["dynamics"] = tor.compute(
-                sc_, run, result, sc_.tolerances[0]
-            )
-            extra = (tor.torque_columns(sc_.mechanism.n), tor.torque_data(torques))
         try:
-            progress.stage(f"writing {folder / 'trajectory.csv'}")
-            paths = write_track(folder, result, summary, extra)
+            extra = tor.torque_columns(sc_.mechanism.n) if dynamics else ()
+            writer = TRAJECTORY_FORMATS[trajectory](folder, sc_.mechanism.n, extra)
+            try:
+                sink = keep if dynamics else writer if keep is None else Tee(writer, keep)
+                tracking = stream_track(sc_, sink, progress)
+                result = tracking.result
+                if keep is not None:
+                    result = TrackResult.join(result, keep.samples())
+                    tracking = Tracking(tracking.scenario, tracking.settings, result)
+                summary = tracking.to_dict()
+                if dynamics:
+                    progress.stage("computing the motor torques")
+                    torques, verdicts, summary["dynamics"] = tor.compute(
+                        sc_, run, result, sc_.tolerances[0]
+                    )
+                    writer.write(result, tor.torque_data(torques))
+                progress.stage(f"writing {folder / writer.name}")
+                paths = write_track(folder, writer, summary)
+            except BaseException:
+                writer.discard()
+                raise
             if plot:
+                from sccli.report.figures_track import plot_track
+
                 progress.stage(f"drawing the figures into {folder}")
                 paths += [f.path for f in plot_track(sc_.mechanism, sc_.path, result, folder,
                                                      plot_format).values()]  # fmt: skip
                 if torques is not None:
+                    from sccli.report.figures_torque import plot_torques
+
                     made = plot_torques(sc_.mechanism, sc_.path, result, torques, verdicts,
                                         folder / f"torques.{plot_format}", plot_format)  # fmt: skip
                     paths.append(made.path)
@@ -236,6 +307,7 @@ def compare(
     with user_errors():
         check_format(fmt)
         sc_ = _load(scenario, sets, duration=duration, gain=gain, rate=rate, integrator=integrator)
+        check_memory(sc_.track_settings, sc_.mechanism.n, "scp compare", copies=3)
         limits = compare_limits(
             sc_, "--", joint_speed_limit=joint_speed_limit, path_tol=path_tol, damping=damping,
             damping_region=damping_region, ramp=ramp,

@@ -35,6 +35,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from sccli.core import sc
+from sccli.core.brent import brentq, fminbound
 
 #: Default location tolerance on the parameter ``tau``.
 XTOL = 1e-10
@@ -129,8 +130,6 @@ def root(param: Param, value: Callable, xtol: float = XTOL) -> float:
     An end where the value is exactly zero is the root. A bracket whose end values have one
     sign (roundoff at an end sample) gives the end with the smaller value.
     """
-    from scipy.optimize import brentq
-
     fa, fb = value(param.at(param.lo)), value(param.at(param.hi))
     if fa == 0 or fb == 0 or fa * fb > 0:
         return param.lo if abs(fa) <= abs(fb) else param.hi
@@ -142,15 +141,8 @@ def minimum(param: Param, name: str, start: tuple, xtol: float = XTOL) -> float:
 
     ``start = (tau, value)``: the sampled candidate, kept if the minimiser does no better.
     """
-    from scipy.optimize import minimize_scalar
-
-    res = minimize_scalar(
-        lambda tau: measure(param.at(tau), name),
-        bounds=(param.lo, param.hi),
-        method="bounded",
-        options={"xatol": xtol},
-    )
-    return float(res.x) if res.fun <= start[1] else float(start[0])
+    x, fx = fminbound(lambda tau: measure(param.at(tau), name), param.lo, param.hi, xtol)
+    return float(x) if fx <= start[1] else float(start[0])
 
 
 def locate_sign_change(param, value, tol, near_tol, test, xtol=XTOL, refine=None):
@@ -235,8 +227,6 @@ def touch(param: Param, tau: float, xtol: float = XTOL) -> float:
     def slope(x):  # fourth-order central difference: truncation ~ h^4
         f = [p_det(param.at(x + k * h)) for k in (-2, -1, 1, 2)]
         return (f[0] - 8 * f[1] + 8 * f[2] - f[3]) / (12 * h)
-
-    from scipy.optimize import brentq
 
     for f in (lambda x: p_det(param.at(x)), slope):
         a, b = f(lo), f(hi)

@@ -2,13 +2,17 @@
 
 ``trajectory.csv`` (docs/outputs.md): a header row, then one row per sample with the
 columns ``t, s, theta_1..theta_n, sdot, thetadot_1..thetadot_n, eta_1..eta_n,
-nu_0..nu_n, b``. ``summary.json`` has ``"schema": "sccli.track/1"``. Both are written
-atomically (temporary file and rename), the CSV first.
+nu_0..nu_n, b``, written chunk by chunk as the run goes (never the whole text in memory);
+or ``trajectory.npz`` with the arrays ``t, q, qdot, eta, nu, b``. ``summary.json`` has
+``"schema": "sccli.track/1"``. Both are written atomically as one set (temporary files
+renamed at the end), the trajectory first.
 """
 
 from __future__ import annotations
 
-import io
+import shutil
+import tempfile
+import zipfile
 from pathlib import Path
 
 import numpy as np
@@ -16,7 +20,8 @@ from rich.console import Group
 from rich.text import Text
 
 from sccli.core.text import vector
-from sccli.report.files import to_json, write_set
+from sccli.motion.samples import ARRAYS
+from sccli.report.files import Staged, to_json, write_set
 from sccli.report.tables import Column, Sheet, display_name, num
 
 
@@ -34,24 +39,98 @@ def csv_columns(n: int) -> list[str]:
     )
 
 
-def trajectory_csv(result, extra=None) -> str:
-    """The CSV text of a :class:`~sccli.motion.track.TrackResult`; ``extra``: more columns
-    as ``(names, data of shape (N, k))`` (the torques of ``--dynamics``)."""
-    n = result.eta.shape[1]
-    names, more = extra or ([], np.zeros((len(result.t), 0)))
-    data = np.column_stack([result.t, result.q, result.qdot, result.eta, result.nu, result.b, more])
-    buffer = io.StringIO()
-    np.savetxt(buffer, data, fmt="%.15g", delimiter=",",
-               header=",".join(csv_columns(n) + list(names)), comments="")  # fmt: skip
-    return buffer.getvalue()
+class CsvTrajectory:
+    """``trajectory.csv`` written as the run goes (a sink of
+    :func:`sccli.motion.track.track_stream`): the header, then each chunk's rows as
+    ``%.15g``, into a :class:`~sccli.report.files.Staged` file that :func:`write_track`
+    renames with ``summary.json``."""
+
+    name = "trajectory.csv"
+
+    def __init__(self, folder: Path, n: int, extra=()):
+        self.columns = csv_columns(n) + list(extra)
+        self.file = Staged(Path(folder) / self.name)
+        self.row = ",".join(["%.15g"] * len(self.columns)) + "\n"
+        try:
+            self.file.write(",".join(self.columns) + "\n")
+        except BaseException:
+            self.file.discard()
+            raise
+
+    def write(self, samples, more=None) -> None:
+        """Append the rows of ``samples``; ``more``: the extra columns' data, ``(N, k)``."""
+        data = np.column_stack([getattr(samples, name) for name in ARRAYS])
+        if more is not None:
+            data = np.column_stack([data, more])
+        self.file.write((self.row * len(data)) % tuple(data.ravel().tolist()))
+
+    def finish(self):
+        """The :class:`~sccli.report.files.Staged` file, complete."""
+        return self.file
+
+    def discard(self) -> None:
+        self.file.discard()
 
 
-def write_track(out: Path, result, summary: dict, extra=None) -> list[Path]:
-    """Write ``trajectory.csv`` and ``summary.json`` into ``out`` as one set; returns the paths."""
-    out = Path(out)
-    paths = [out / "trajectory.csv", out / "summary.json"]
-    write_set({paths[0]: trajectory_csv(result, extra), paths[1]: to_json(summary)})
-    return paths
+class NpzTrajectory:
+    """``trajectory.npz`` written as the run goes: each array (``t, q, qdot, eta, nu, b``,
+    shapes as :class:`~sccli.motion.track.TrackResult`) goes to an anonymous temporary file
+    chunk by chunk; :meth:`finish` copies them into the (uncompressed) ``.npz`` archive that
+    ``numpy.load`` reads. Memory stays one chunk, whatever the run's length."""
+
+    name = "trajectory.npz"
+
+    def __init__(self, folder: Path, n: int, extra=()):
+        self.folder, self.rows, self.widths = Path(folder), 0, {}
+        # extra columns ``tau_1..tau_n, power_1..`` become arrays ``tau``, ``power`` (N, n)
+        self.extra = list(dict.fromkeys(name.rsplit("_", 1)[0] for name in extra))
+        names = [*ARRAYS, *self.extra]
+        self.parts = {name: tempfile.TemporaryFile(dir=self.folder) for name in names}  # noqa: SIM115 (closed by finish or discard)
+        self.file = None
+
+    def write(self, samples, more=None) -> None:
+        """Append ``samples``; ``more``: the extra columns' data, ``(N, k)``, in groups."""
+        blocks = {name: getattr(samples, name) for name in ARRAYS}
+        if self.extra:
+            blocks.update(zip(self.extra, np.split(np.asarray(more), len(self.extra), axis=1),
+                              strict=True))  # fmt: skip
+        for name, part in self.parts.items():
+            values = np.ascontiguousarray(blocks[name], dtype="<f8")
+            self.widths[name] = values.shape[1:]
+            part.write(values.tobytes())
+        self.rows += len(blocks["t"])
+
+    def finish(self):
+        self.file = Staged(self.folder / self.name, binary=True)
+        with zipfile.ZipFile(self.file.handle, "w", zipfile.ZIP_STORED, allowZip64=True) as z:
+            for name, part in self.parts.items():
+                header = {"descr": "<f8", "fortran_order": False,
+                          "shape": (self.rows, *self.widths.get(name, ()))}  # fmt: skip
+                with z.open(f"{name}.npy", "w", force_zip64=True) as entry:
+                    np.lib.format.write_array_header_2_0(entry, header)
+                    part.seek(0)
+                    shutil.copyfileobj(part, entry, 1 << 20)
+                part.close()
+        return self.file
+
+    def discard(self) -> None:
+        for part in self.parts.values():
+            part.close()
+        if self.file is not None:
+            self.file.discard()
+
+
+#: Writers of the trajectory file by format (``scp track --trajectory``).
+TRAJECTORY_FORMATS = {"csv": CsvTrajectory, "npz": NpzTrajectory}
+
+
+def write_track(out: Path, trajectory, summary: dict) -> list[Path]:
+    """Finish the ``trajectory`` file (a :data:`TRAJECTORY_FORMATS` writer that has had every
+    chunk) and write ``summary.json`` beside it, as one set; returns the two paths."""
+    staged = trajectory.finish()
+    path = Path(out) / "summary.json"
+    write_set({staged.path: staged, path: to_json(summary)})
+    return [staged.path, path]
 
 
 def track_sheets(summary: dict, verbose: bool = False) -> tuple[Sheet, Sheet]:
