@@ -8,7 +8,7 @@ from typing import Annotated
 import typer
 
 from sccli import __version__
-from sccli.cli import animate, catalog, classify, show, track
+from sccli.cli import animate, catalog, classify, show, sweep, track
 from sccli.cli import map as map_cli
 
 app = typer.Typer(
@@ -47,6 +47,7 @@ app.command()(catalog.scenarios)
 app.command()(catalog.mechanisms)
 app.command("map")(map_cli.map_command)
 app.command()(animate.animate)
+app.command()(sweep.sweep)
 
 
 def main() -> None:

@@ -70,7 +70,7 @@ class Cases:
             for v in group:
                 digits[v.key] = digit
         values = tuple(self._value(v, digits[v.key]) for v in self.variables)
-        sets = tuple(assignment(v, x) for v, x in zip(self.variables, values))
+        sets = tuple(assignment(v, x) for v, x in zip(self.variables, values, strict=True))
         return Case(index, values, sets)
 
     def __iter__(self):

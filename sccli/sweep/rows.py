@@ -62,9 +62,11 @@ def outcome_row(case, outcome, run: str, names: list[str]) -> dict:
     result = outcome.result
     if result is None:
         return row
-    events = [_classify_event(e) for e in result.events] if run == "classify" else [
-        _passage(p) for p in result.events
-    ]
+    events = (
+        [_classify_event(e) for e in result.events]
+        if run == "classify"
+        else [_passage(p) for p in result.events]
+    )
     row["events"] = events
     row["labels"] = " ".join(e["label"] for e in events)
     for k in KINDS:
@@ -101,7 +103,7 @@ def smallest_measure(result, name: str) -> float:
 def _blank(case, names: list[str], run: str) -> dict:
     row = dict.fromkeys(columns(names, run), "")
     row["case"] = case.index
-    row.update(zip(names, (_plain(v) for v in case.values)))
+    row.update(zip(names, (_plain(v) for v in case.values), strict=True))
     row["events"] = []
     return row
 

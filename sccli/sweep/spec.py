@@ -207,7 +207,7 @@ def _scenario(f: Field, sweep_file: Path) -> str:
 def _variables(f: Field) -> list[Variable]:
     f.mapping()
     if not f.value:
-        raise f.error("expected at least one varied key, e.g. path.angle: {from: 0, to: 1, num: 11}")
+        raise f.error("expected at least one varied key, e.g. path.angle: {from: 0, to: 1, num: 5}")
     out = []
     for key in f.value:
         where = f.get(key)
