@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import time
+from contextlib import ExitStack
 from pathlib import Path
 from typing import Annotated
 
@@ -116,6 +117,7 @@ def sweep(
     from sccli.sweep import engine as engines
     from sccli.sweep.cases import Cases
 
+    stack = ExitStack()  # holds the checkpoint (opened, locked) from the checks to the end
     with user_errors():
         if fmt not in ("table", "json"):
             raise SpecError(f"--format: expected table or json, got {fmt!r}")
@@ -137,9 +139,9 @@ def sweep(
             return _dry_run(spec, cases, scheduler, engine, workers)
         folder = output_dir(out_dir or Path("scp-out") / spec.name)
         job = _job(spec)
-        checkpoint = _checkpoint(spec, job, folder, restart)
+        checkpoint = stack.enter_context(_checkpoint(spec, job, folder, restart))
     choice = engines.Choice(engine, scheduler, workers, chunk)
-    with checkpoint:
+    with stack:
         started = time.perf_counter()
         resumed = len(checkpoint.rows)
         todo = [c for c in cases if c.index not in checkpoint.rows]

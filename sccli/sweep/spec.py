@@ -180,8 +180,27 @@ def load_sweep(path: str | Path, sets=(), overrides=()) -> SweepSpec:
 
 
 def _override(document: dict, overrides) -> dict:
+    """``--sweep-set`` assignments; under ``vary`` the dotted varied keys are kept whole
+    (``vary.path.angle.num=19`` sets ``num`` of ``path.angle``)."""
+    doc = document
     try:
-        return apply_overrides(document, list(overrides))
+        for text in overrides:
+            keys, _ = parse_assignment(text)
+            varied = doc.get("vary") if isinstance(doc.get("vary"), dict) else {}
+            rest = ".".join(keys[1:])
+            key = max((k for k in varied if rest == k or rest.startswith(f"{k}.")), key=len,
+                      default=None)  # fmt: skip
+            if keys[0] != "vary" or len(keys) == 1:
+                doc = apply_overrides(doc, [text])
+                continue
+            raw = text.partition("=")[2]
+            doc = dict(doc, vary=dict(varied))
+            if key is None or rest == key:  # a new varied key, or a whole entry replaced
+                doc["vary"][rest] = parse_assignment(f"x={raw}")[1]
+                continue
+            entry = apply_overrides({"entry": varied[key]}, [f"entry.{rest[len(key) + 1 :]}={raw}"])
+            doc["vary"][key] = entry["entry"]
+        return doc
     except SpecError as e:
         raise SpecError(str(e).replace("--set", "--sweep-set", 1)) from None
 
