@@ -86,6 +86,7 @@ def test_a_killed_worker_loses_nothing_and_changes_no_bit(tmp_path, cluster):
            "--scheduler", address, "--chunk", "1", "--no-plot", "-f", "json"]  # fmt: skip
     sweep = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     try:
+
         def rows():
             assert sweep.poll() is None, "the sweep ended before a worker could be killed"
             text = (out / NAME).read_bytes() if (out / NAME).is_file() else b""

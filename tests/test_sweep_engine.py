@@ -4,8 +4,10 @@ what they record agrees with one-by-one runs."""
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import pytest
+from sweep_support import MIXED, write_sweep
 
 from sccli.curve.classify import Settings, classify
 from sccli.spec import load_scenario
@@ -13,7 +15,6 @@ from sccli.sweep import engine
 from sccli.sweep.cases import Cases
 from sccli.sweep.spec import load_sweep
 from sccli.sweep.work import Job, ScenarioSource
-from sweep_support import MIXED, write_sweep
 
 
 @pytest.fixture(scope="module")
@@ -138,5 +139,5 @@ def test_a_worker_without_the_scenario_file_reads_a_private_copy(tmp_path):
     path.write_text("name: changed\n")  # as if this path held another file on a worker
     copy = source.local()
     assert copy != str(path) and copy.endswith("/mine.yaml")
-    assert open(copy).read() == "name: mine\n"
+    assert Path(copy).read_text() == "name: mine\n"
     assert ScenarioSource.of("five_bar_paper").local() == "five_bar_paper"
