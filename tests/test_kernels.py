@@ -7,6 +7,10 @@ hold to closed forms. Compiled and fallback must agree to 1e-12 on every built-i
 
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -120,7 +124,66 @@ def test_policy_keeps_numba_off_short_runs(monkeypatch):
     from sccli.kernels import policy
 
     monkeypatch.setenv("SCCLI_KERNELS", "auto")
+    monkeypatch.setattr(policy, "loaded", lambda: False)
     assert not policy.use_compiled(0.01)
     assert policy.use_compiled(100.0)
+    monkeypatch.setattr(policy, "loaded", lambda: True)  # numba already paid for
+    assert policy.use_compiled(0.01)
     monkeypatch.setenv("SCCLI_KERNELS", "numpy")
     assert not policy.use_compiled(100.0)
+
+
+def test_a_one_shot_classify_and_a_short_track_do_not_import_numba():
+    code = (
+        "import sys\n"
+        "from sccli.spec import load_scenario\n"
+        "from sccli.curve.classify import Settings, classify\n"
+        "from sccli.motion.track import track\n"
+        "s = load_scenario('five_bar_paper', ['run.duration=1'])\n"
+        "classify(s.mechanism, s.path, s.q0, Settings(**s.classify_options))\n"
+        "track(s.mechanism, s.path, s.q0, s.track_settings, *s.tolerances)\n"
+        "print('numba' in sys.modules)\n"
+    )
+    env = {k: v for k, v in os.environ.items() if k != "SCCLI_KERNELS"}
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == "False"
+
+
+@pytest.mark.parametrize("name", sorted(TRANSLATING))
+def test_compiled_batches_equal_numpy(name, monkeypatch):
+    """Measures, recorded rates and b(t) of a batch: compiled == numpy (and the SVD by
+    one-sided Jacobi gives numpy's smallest singular value), also near singular points."""
+    from sccli.kernels import batched
+    from sccli.motion.controller import sc_rate
+
+    s = scenario(name)
+    rng = np.random.default_rng(7)
+    count = 400
+    q = np.tile(s.q0, (count, 1))
+    q[:, 0] += np.linspace(-0.05, 0.05, count)
+    q[:, 1:] += rng.uniform(-0.4, 0.4, (count, s.mechanism.n))
+    lin = sc.linearize(s.mechanism, s.path, q)
+    b = rng.uniform(0.5, 2.0, count)
+    monkeypatch.setattr(batched, "loaded", lambda: False)
+    ref_m, ref_r = sc.measures(lin), sc_rate(lin, b, s.track_settings.gain, False)
+    monkeypatch.setattr(batched, "loaded", lambda: True)
+    got_m, got_r = sc.measures(lin), sc_rate(lin, b, s.track_settings.gain, False)
+    for field in ("theta", "s_chain", "s", "nu"):
+        np.testing.assert_allclose(getattr(got_m, field), getattr(ref_m, field), atol=AGREE)
+    scale = np.abs(ref_r).max()
+    np.testing.assert_allclose(got_r, ref_r, rtol=0, atol=AGREE * max(1.0, scale))
+    t = np.linspace(0, s.track_settings.duration, count)
+    profile = s.track_settings.b
+    np.testing.assert_array_equal(batched.profile_values(profile, t), [profile(x) for x in t])
+
+
+def test_jacobi_smallest_singular_value_at_rank_deficiency():
+    rng = np.random.default_rng(3)
+    for n in range(2, 7):
+        a = rng.normal(size=(n + 1, n))
+        a[:, -1] = a[:, :-1] @ rng.normal(size=n - 1)  # rank n - 1
+        assert compiled.sigma_min(a.copy()) < 1e-14 * np.abs(a).max()
+        b = rng.normal(size=(n + 1, n))
+        expect = np.linalg.svd(b, compute_uv=False)[-1]
+        assert abs(compiled.sigma_min(b.copy()) - expect) <= 1e-14 * np.abs(b).max()
