@@ -4,6 +4,7 @@ what they record agrees with one-by-one runs."""
 from __future__ import annotations
 
 import json
+import sys
 from pathlib import Path
 
 import pytest
@@ -141,3 +142,18 @@ def test_a_worker_without_the_scenario_file_reads_a_private_copy(tmp_path):
     assert copy != str(path) and copy.endswith("/mine.yaml")
     assert Path(copy).read_text() == "name: mine\n"
     assert ScenarioSource.of("five_bar_paper").local() == "five_bar_paper"
+
+
+def test_compiled_kernels_pinned_for_the_sweep_give_the_same_bits_everywhere(mixed, cluster):
+    """The batch core picks compiled kernels by the batch's work; a sweep pins one choice for
+    every chunk, so chunks of 1 and of 6 and a cluster still agree bit for bit."""
+    pytest.importorskip("numba")
+    from dataclasses import replace
+
+    _, job, cases = mixed
+    job = replace(job, kernels="numba")
+    one = collect(job, cases, engine.Choice("sync", chunk=1))[1]
+    assert "sccli.kernels.compiled" in sys.modules  # the compiled path did run
+    whole = collect(job, cases, engine.Choice("sync", chunk=6))[1]
+    spread = collect(job, cases, engine.Choice(scheduler=cluster.scheduler_address, chunk=2))[1]
+    assert text(one) == text(whole) == text(spread)

@@ -138,7 +138,7 @@ def sweep(
         if dry_run:
             return _dry_run(spec, cases, scheduler, engine, workers)
         folder = output_dir(out_dir or Path("scp-out") / spec.name)
-        job = _job(spec)
+        job = _job(spec, probe, len(cases))
         checkpoint = stack.enter_context(_checkpoint(spec, job, folder, restart))
     choice = engines.Choice(engine, scheduler, workers, chunk)
     with stack:
@@ -158,6 +158,7 @@ def sweep(
         "engine": report.engine,
         "workers": report.workers,
         "chunk": report.chunk,
+        "kernels": job.kernels,
     }
     hits = _hits(rows, wanted, fail_failed)
     fail_doc = {"kinds": fail_on, "cases": len(hits)} if fail_on else None
@@ -182,10 +183,11 @@ def _load(sweep_file, sets, sweep_sets):
     return load_sweep(sweep_file, sets, sweep_sets)
 
 
-def _job(spec):
-    from sccli.sweep.work import Job, ScenarioSource
+def _job(spec, probe, cases: int):
+    from sccli.sweep.work import Job, ScenarioSource, kernel_mode
 
-    return Job(ScenarioSource.of(spec.scenario), spec.sets, spec.run, tuple(spec.columns))
+    kernels = kernel_mode(spec.run, probe, cases)
+    return Job(ScenarioSource.of(spec.scenario), spec.sets, spec.run, tuple(spec.columns), kernels)
 
 
 def _probe(spec, cases):
@@ -220,7 +222,7 @@ def _checkpoint(spec, job, folder, restart):
     from sccli.sweep.checkpoint import Checkpoint, fingerprint
 
     key = fingerprint(spec.document, list(spec.sets), spec.scenario, job.source.text,
-                      spec.run, __version__)  # fmt: skip
+                      spec.run, job.kernels, __version__)  # fmt: skip
     return Checkpoint(folder, key, spec.size, restart)
 
 

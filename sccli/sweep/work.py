@@ -7,12 +7,20 @@ the same ``sccli`` installed). It builds every case of the chunk from the scenar
 returns one row per case (:mod:`sccli.sweep.rows`), in the chunk's order. A case is computed
 the same way wherever it runs and whatever cases share its chunk, so the rows do not depend
 on the engine, the chunking or the number of workers.
+
+One thing would otherwise depend on the chunk: whether the batch core runs the compiled
+kernels (:mod:`sccli.kernels`, the same results to about 1e-12, not bit for bit) is decided
+per batch from its amount of work. A sweep decides once for all its cases
+(:func:`kernel_mode`, from the whole sweep's work) and every chunk runs with that choice
+(``SCCLI_KERNELS``), here and on every worker.
 """
 
 from __future__ import annotations
 
 import hashlib
+import os
 import tempfile
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -85,6 +93,43 @@ class Job:
     sets: tuple
     run: str
     names: tuple
+    kernels: str = "numpy"
+
+
+def kernel_mode(run: str, scenario, cases: int) -> str:
+    """``numba`` when the whole sweep's work pays for the compiled kernels (or
+    ``SCCLI_KERNELS=numba`` asks for them), else ``numpy``; ``scenario`` is one valid case."""
+    from sccli.kernels.policy import use_compiled
+
+    if scenario is None:
+        return "numpy"
+    if run == "classify":
+        from sccli.curve.classify import CLASSIFY_COST
+
+        work = CLASSIFY_COST * scenario.mechanism.n
+    else:
+        from sccli.kernels.integrate import NUMPY_STEP_COST
+        from sccli.motion.integrate import steps
+
+        settings = scenario.track_settings
+        work = steps(settings.duration, settings.rate)[0] * scenario.mechanism.n * NUMPY_STEP_COST
+    return "numba" if use_compiled(work * cases) else "numpy"
+
+
+@contextmanager
+def kernels(mode: str):
+    """Run the block with ``SCCLI_KERNELS=mode`` (the batch core's choice pinned)."""
+    from sccli.kernels.policy import ENV
+
+    before = os.environ.get(ENV)
+    os.environ[ENV] = mode
+    try:
+        yield
+    finally:
+        if before is None:
+            os.environ.pop(ENV, None)
+        else:
+            os.environ[ENV] = before
 
 
 def run_chunk(job: Job, cases: list, tick=None) -> list[dict]:
@@ -102,7 +147,8 @@ def run_chunk(job: Job, cases: list, tick=None) -> list[dict]:
     pairs = list(zip(cases, built, strict=True))
     valid = [(c, b) for c, b in pairs if not isinstance(b, SpecError)]
     progress = None if tick is None else (lambda _done: tick())
-    outcomes = getattr(batch, BATCH[job.run])([b for _, b in valid], progress=progress)
+    with kernels(job.kernels):
+        outcomes = getattr(batch, BATCH[job.run])([b for _, b in valid], progress=progress)
     done = {c.index: rows.outcome_row(c, o, job.run, names)
             for (c, _), o in zip(valid, outcomes, strict=True)}  # fmt: skip
     return [
