@@ -269,7 +269,9 @@ def _execute(job, todo, choice, checkpoint, total, resumed, folder):
 
 
 def _locate(spec, job, rows, probe, xtol):
-    from sccli.report.figures_sweep import axis_values
+    from dataclasses import replace
+
+    from sccli.report.figures_sweep import axis_unit, axis_values
     from sccli.sweep.cases import Case, assignment
     from sccli.sweep.changes import locate_changes
     from sccli.sweep.rows import MEASURES
@@ -279,8 +281,12 @@ def _locate(spec, job, rows, probe, xtol):
     xs = axis_values([r[var.column] for r in rows])
     order = sorted(range(len(rows)), key=lambda i: xs[i])
 
+    # list values like '120deg' are on a degree axis: set the bisected values the same way
+    unit = var.unit or axis_unit(var.values)
+    setter = replace(var, unit=unit)
+
     def evaluate(x):
-        return run_chunk(job, [Case(-1, (x,), (assignment(var, x),))])[0]
+        return run_chunk(job, [Case(-1, (x,), (assignment(setter, x),))])[0]
 
     tol, near = probe.tolerances if probe is not None else (None, None)
     measures = [f"min_{m}" for m in MEASURES] if spec.run == "classify" else []

@@ -49,6 +49,12 @@ def axis_values(values) -> np.ndarray | None:
     return np.array(out, dtype=float)
 
 
+def axis_unit(values) -> str:
+    """``deg`` when every value is written like ``'120deg'`` (the axis is in degrees)."""
+    ok = all(isinstance(v, str) and v.strip().endswith("deg") for v in values)
+    return "deg" if values and ok else ""
+
+
 def plot_sweep(spec, rows: list[dict], folder: Path, fmt: str = "png", changes=(),
                tolerances=(sc.TOL, sc.NEAR_TOL)) -> list[Path]:  # fmt: skip
     """Write the atlas figure for a sweep of one or two numeric parameters; returns paths."""

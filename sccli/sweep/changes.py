@@ -11,8 +11,13 @@ Two kinds of change, both found on the sweep's grid and then refined on the para
 * **touch** - a local minimum on the grid of a smallest-measure column (``min_s``, ...)
   that stays above ``tol`` at the grid points but below ``near_tol``: the curve may touch
   that kind of singularity between them (an exact S2 at one angle). Located by bounded
-  minimisation of the measure over the parameter (Brent, ``xatol = xtol``); the minimum and
-  the events of the case there are reported.
+  minimisation of the measure over the parameter (Brent, ``xatol = xtol``). When the minimum
+  is well below ``tol``, the window of parameter values where the measure is below ``tol``
+  (where the classifier reports the exact event) is bisected at both ends, and so is the
+  window below ``tol / 4``; the place reported is their centres extrapolated to level zero
+  (:func:`_centre`). Near a touch where the measure grows quadratically with the parameter,
+  a minimiser is only as good as the square root of the measure's noise (about ``1e-10``),
+  while the windows' ends are located to ``xtol``.
 
 ``evaluate(x) -> row`` computes one case at parameter ``x`` (:mod:`sccli.sweep.rows`).
 """
@@ -49,6 +54,11 @@ class Change:
     evaluations : int
     isolated : bool
         The ``after`` signature holds at ``at`` only (two brackets met).
+    window : tuple of float
+        ``touch`` below ``tol``: ``(lo, hi)`` between which the measure is below ``tol``
+        (each end to ``xtol``); ``at`` is the extrapolated centre (:func:`_centre`).
+    minimiser : float
+        ``touch``: where the minimisation ended.
     """
 
     kind: str
@@ -61,11 +71,14 @@ class Change:
     evaluations: int = 0
     isolated: bool = False
     labels: str = field(default="")
+    window: tuple = ()
+    minimiser: float = math.nan
 
     def to_dict(self) -> dict:
         return {"kind": self.kind, "at": self.at, "bracket": list(self.bracket),
                 "before": self.before, "after": self.after, "measure": self.measure,
                 "value": self.value, "labels": self.labels, "isolated": self.isolated,
+                "window": list(self.window), "minimiser": self.minimiser,
                 "evaluations": self.evaluations}  # fmt: skip
 
 
@@ -103,8 +116,20 @@ def locate_changes(xs, rows, evaluate: Callable, xtol: float, tol=sc.TOL, near_t
         values = [_number(r.get(name)) for r in rows]
         for i in range(1, len(xs) - 1):
             if _candidate(values[i - 1 : i + 2], tol, near_tol):
-                out.append(touch(evaluate, xs[i - 1], xs[i + 1], name, xtol))
+                c = touch(evaluate, xs[i - 1], xs[i + 1], name, xtol, tol)
+                if not _at_topology(c, out, SAME * (xs[-1] - xs[0]) + 2 * xtol):
+                    out.append(c)
     return sorted(out, key=lambda c: c.at)
+
+
+#: A touch this close (a fraction of the swept range) to a topology change is that change
+#: seen by its measure (``nu`` vanishing at an S3), not a second place.
+SAME = 1e-6
+
+
+def _at_topology(c: Change, changes: list, gap: float) -> bool:
+    return any(t.kind == "topology" and t.bracket[0] - gap <= c.at <= t.bracket[1] + gap
+               for t in changes)  # fmt: skip
 
 
 def bisect(evaluate, lo: float, hi: float, sig_lo: str, sig_hi: str, xtol: float) -> Change:
@@ -126,22 +151,75 @@ def bisect(evaluate, lo: float, hi: float, sig_lo: str, sig_hi: str, xtol: float
     return Change("topology", 0.5 * (lo + hi), (lo, hi), sig_lo, sig_hi, evaluations=n)
 
 
-def touch(evaluate, lo: float, hi: float, name: str, xtol: float) -> Change:
-    """Bounded minimisation of the measure column ``name`` over ``[lo, hi]``."""
+def touch(evaluate, lo: float, hi: float, name: str, xtol: float, tol: float = sc.TOL) -> Change:
+    """Bounded minimisation of the measure column ``name`` over ``[lo, hi]``; then, if the
+    minimum is below ``tol / LEVELS``, the centre of the window below ``tol`` extrapolated
+    to level zero (see :func:`_centre`)."""
     from scipy.optimize import minimize_scalar
 
     seen = {}
 
     def value(x):
-        seen[x] = row = evaluate(x)
-        return _number(row.get(name))
+        if x not in seen:
+            seen[x] = evaluate(x)
+        return _number(seen[x].get(name))
 
     res = minimize_scalar(value, bounds=(lo, hi), method="bounded",
                           options={"xatol": xtol, "maxiter": MAX_EVALUATIONS})  # fmt: skip
     x = float(res.x)
-    row = seen.get(x) or evaluate(x)
-    return Change("touch", x, (lo, hi), signature(row), "", name, _number(row.get(name)),
-                  len(seen), labels=row.get("labels", ""))  # fmt: skip
+    value(x)
+    window, at = (), x
+    if value(x) < tol / LEVELS and value(lo) >= tol and value(hi) >= tol:
+        ends = [_end(value, x, edge, level, xtol, list(seen))
+                for level in (tol, tol / LEVELS) for edge in (lo, hi)]  # fmt: skip
+        wide, narrow = tuple(ends[:2]), tuple(ends[2:])
+        window, at = wide, _centre(wide, narrow)
+    row = seen[x]
+    return Change("touch", at, (lo, hi), signature(row), "", name, value(x), len(seen),
+                  labels=row.get("labels", ""), window=window, minimiser=x)  # fmt: skip
+
+
+#: A touch below ``tol`` is centred from its windows below ``tol`` and ``tol / LEVELS``.
+LEVELS = 4.0
+
+
+def _end(value, inside: float, outside: float, level: float, xtol: float, seen=()) -> float:
+    """Bisection for where ``value`` rises through ``level`` between ``inside`` (below) and
+    ``outside`` (at or above), starting from the tightest bracket among the ``seen`` points
+    (the measure rises monotonically away from the touch)."""
+    side = sorted((x for x in seen if min(inside, outside) <= x <= max(inside, outside)),
+                  key=lambda x: abs(x - inside))  # fmt: skip
+    for x in side:
+        if value(x) < level:
+            inside = x
+        else:
+            outside = x
+            break
+    n = 0
+    while abs(outside - inside) > xtol and n < MAX_EVALUATIONS:
+        mid = 0.5 * (inside + outside)
+        if mid in (inside, outside):
+            break
+        if value(mid) < level:
+            inside = mid
+        else:
+            outside = mid
+        n += 1
+    return 0.5 * (inside + outside)
+
+
+def _centre(wide: tuple, narrow: tuple) -> float:
+    """The touch's place from the centres of its windows below two levels.
+
+    Near a touch the measure is ``c |x - x0|^p (1 + k (x - x0))``, ``p = 1`` (the measure
+    crosses zero) or ``2`` (it touches zero): the window below level ``L`` has half width
+    ``h ~ L^(1/p)`` and its centre is off ``x0`` by about ``-k h^2 / 2``. For ``p = 2`` that
+    is linear in ``L``; extrapolating the centres at ``L`` and ``L / LEVELS`` to ``L = 0``
+    removes it. For ``p = 1`` the offset is already of second order and the extrapolation
+    changes it little.
+    """
+    c1, c2 = 0.5 * sum(wide), 0.5 * sum(narrow)
+    return (LEVELS * c2 - c1) / (LEVELS - 1.0)
 
 
 def _candidate(window, tol, near_tol) -> bool:

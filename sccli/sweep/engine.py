@@ -5,9 +5,10 @@
   cores (one thread each: the work is Python and NumPy on small arrays);
 * a scheduler address (``--scheduler tcp://HOST:PORT`` or ``DASK_SCHEDULER_ADDRESS``) - an
   existing cluster, whose workers have the same ``sccli`` installed;
-* ``auto`` (the default) - the first chunk runs here and is timed; when the rest would take
-  less than :data:`BREAK_EVEN` seconds in this process, the sweep stays here (starting a
-  cluster costs about 3 s), else it moves to a local cluster.
+* ``auto`` (the default) - the first few cases (:data:`PROBE_CASES` after the first, which
+  pays for imports) run here and are timed; when the rest would take less than
+  :data:`BREAK_EVEN` seconds in this process, the sweep stays here (starting a cluster costs
+  about 3 s), else it moves to a local cluster.
 
 Work is shipped in chunks of cases (one task per case would cost more in scheduling than
 the case itself); at most :data:`WINDOW` chunks per worker are in flight, so a killed worker
@@ -37,6 +38,8 @@ WINDOW = 2
 #: ``auto`` moves to a local cluster only when the remaining work would take longer than
 #: this (seconds, in this process): twice the start-up of a two-worker cluster.
 BREAK_EVEN = 6.0
+#: Cases ``auto`` times in this process (after the first) before it decides.
+PROBE_CASES = 3
 #: Seconds a remote cluster may have no worker before the sweep gives up.
 NO_WORKER_TIMEOUT = 120.0
 _POLL = 2.0
@@ -115,10 +118,14 @@ def execute(job: Job, cases: list, choice: Choice, done: Callable, tick=None) ->
     if choice.mode == "local" and workers > 0:
         return _local(job, chunks, workers, report, done)
     if choice.mode == "auto" and chunks and workers > 1:
-        first, times = _timed(job, chunks[0], tick)
-        done(first)
-        chunks = chunks[1:]
-        estimate = _median(times) * sum(len(c) for c in chunks)
+        times = []
+        while chunks and len(times) <= PROBE_CASES:
+            rows, spent = _timed(job, chunks[0], tick)
+            done(rows)
+            times += spent
+            chunks = chunks[1:]
+        # the first case pays for imports and warm-up: leave it out of the estimate
+        estimate = _median(times[1:] or times) * sum(len(c) for c in chunks)
         if estimate > BREAK_EVEN:
             return _local(job, chunks, workers, report, done)
     for chunk in chunks:
