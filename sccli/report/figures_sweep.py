@@ -92,28 +92,59 @@ def _one(spec, rows, x, name, changes, tolerances):
         top.plot(x[bad], np.full(bad.sum(), lo), "x", color=style.GREY, ms=4,
                  label="failed case", linestyle="none")  # fmt: skip
     top.set_ylabel("s of the event (path parameter)")
-    top.set_title(_labels(spec), fontsize=9)
+    top.set_title(_labels(spec), fontsize=9, pad=64 if changes else 6)
     tol, near_tol = tolerances
+    floor = tol * FLOOR
     for k, m in enumerate(MEASURES):
         y = np.array([_num(r.get(f"min_{m}")) for r in rows])
         if np.isfinite(y).any():
-            y = np.where(y > 0, y, np.nan)
-            bottom.semilogy(x, y, "-", color=style.CYCLE[k], lw=1.1,
+            bottom.semilogy(x, np.maximum(y, floor), "-", color=style.CYCLE[k], lw=1.1,
                             label=f"min {m} measure ({MEASURES[m]})")  # fmt: skip
     if bottom.lines:
         bottom.axhline(tol, color=style.GREY, ls=":", lw=1, label=f"tol {tol:g}")
         bottom.axhline(near_tol, color=style.GREY, ls="--", lw=1, label=f"near_tol {near_tol:g}")
+        bottom.set_ylim(floor / 2, None)
+        bottom.text(0.01, 0.2, f"below {floor:g} drawn at {floor:g}", fontsize=7,
+                    color=style.GREY, transform=bottom.transAxes)  # fmt: skip
     bottom.set_ylabel("smallest measure along the curve")
     bottom.set_xlabel(name)
-    for c in changes:
-        for ax in (top, bottom):
-            ax.axvline(c.at, color=style.OKABE_ITO["purple"], lw=0.8, alpha=0.6,
-                       ls="-" if c.kind == "topology" else "-.")  # fmt: skip
+    _mark_changes(top, bottom, changes, x)
     for ax in (top, bottom):
         if ax.get_legend_handles_labels()[0]:
             ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0)
     fig.tight_layout()
     return fig
+
+
+#: The measure axis starts this far below ``tol`` (exact events' measures go to 1e-16).
+FLOOR = 1e-3
+#: Located changes closer than this fraction of the parameter range share one label.
+LABEL_GAP = 0.015
+CHANGE_STYLE = {"topology": ("-", "topology change (located)"),
+                "touch": ("-.", "touch of a kind (located)")}  # fmt: skip
+
+
+def _mark_changes(top, bottom, changes, x) -> None:
+    """Vertical lines at the located changes, their values written along the top."""
+    color = style.OKABE_ITO["purple"]
+    shown = set()
+    for c in changes:
+        ls, label = CHANGE_STYLE[c.kind]
+        for ax in (top, bottom):
+            ax.axvline(c.at, color=color, lw=0.8, alpha=0.6, ls=ls,
+                       label=label if ax is top and c.kind not in shown else None)  # fmt: skip
+        shown.add(c.kind)
+    span = float(np.nanmax(x) - np.nanmin(x)) or 1.0
+    groups: list[list[float]] = []
+    for at in sorted(c.at for c in changes):
+        if groups and at - groups[-1][-1] < LABEL_GAP * span:
+            groups[-1].append(at)
+        else:
+            groups.append([at])
+    for group in groups:
+        text = "/".join(dict.fromkeys(f"{at:.3f}" for at in group))
+        top.text(group[0], 1.01, text, rotation=90, fontsize=6.5, color=color, ha="center",
+                 va="bottom", transform=top.get_xaxis_transform())  # fmt: skip
 
 
 def _two(spec, rows, axes, names):
