@@ -1,7 +1,8 @@
-"""Compiled versions of the batched numpy post-processing of a run (measures, rates, ``b``).
+"""Compiled versions of the numpy evaluations of a run (linearize, measures, rates, ``b``).
 
-Used only when numba is already loaded in the process (a run or batch that paid for it) and
-the batch is large; each returns None when it does not apply, and the caller keeps numpy.
+Used only when numba is already loaded in the process (a run or batch that paid for it), not
+forbidden (``SCCLI_KERNELS=numpy``) and, for batches, the batch is large; each returns None when
+it does not apply, and the caller keeps numpy.
 The numbers equal numpy's to about ``1e-15`` (tests hold them to 1e-12).
 """
 
@@ -9,10 +10,41 @@ from __future__ import annotations
 
 import numpy as np
 
-from sccli.kernels.policy import loaded
+from sccli.core import sc
+from sccli.kernels import policy
 
 #: Fewest points for which the compiled batch beats numpy's batched calls.
 MIN_POINTS = 64
+#: Models of the last mechanisms and paths linearized, by identity (kept alive with them).
+_MODELS: dict = {}
+
+
+def _model(mechanism, path):
+    from sccli.kernels.model import model
+
+    key = (id(mechanism), id(path))
+    if key not in _MODELS:
+        if len(_MODELS) > 64:
+            _MODELS.clear()
+        _MODELS[key] = (mechanism, path, model(mechanism, path))
+    return _MODELS[key][2]
+
+
+def linearize(mechanism, path, q):
+    """:func:`sccli.core.sc.linearize` on the compiled kernels, or None (not loaded, or
+    a mechanism or path they do not cover)."""
+    if not loaded():
+        return None
+    m = _model(mechanism, path)
+    if m is None:
+        return None
+    from sccli.kernels.trace import linearization
+
+    return linearization(m, mechanism, path, q)
+
+
+def loaded() -> bool:
+    return policy.loaded() and policy.choice() != "numpy"
 
 
 def _applies(lin) -> bool:
@@ -20,10 +52,13 @@ def _applies(lin) -> bool:
 
 
 def measures(lin):
-    """:func:`sccli.core.sc.measures` of a batched diagonal linearization, or None."""
-    if not _applies(lin):
+    """:func:`sccli.core.sc.measures` of a diagonal linearization (one point or a batch), or
+    None."""
+    if not (loaded() and lin.diagonal and lin.eta.ndim in (1, 2)):
         return None
-    from sccli.core import sc
+    if lin.eta.ndim == 1:
+        one = measures(_batch_of_one(lin))
+        return sc.Measures(one.theta[0], None, one.s_chain[0], one.s[0], one.nu[0])
     from sccli.kernels import compiled
 
     count, n = lin.eta.shape
@@ -40,6 +75,13 @@ def measures(lin):
         np.asarray(lin.actuator_scale, dtype=float), theta, s_chain, s, nu,
     )  # fmt: skip
     return sc.Measures(theta, None, s_chain, s, nu)
+
+
+def _batch_of_one(lin):
+    return sc.Linearization(
+        lin.q[None], lin.eta[None], lin.j_s[None], lin.d_theta[None], lin.d_pose[None],
+        np.asarray(lin.tangent)[None], True, lin.twist_weights, lin.actuator_scale,
+    )  # fmt: skip
 
 
 def rates(lin, b, gain, normalize: bool):
