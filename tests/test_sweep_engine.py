@@ -62,7 +62,8 @@ def test_rows_record_what_one_by_one_runs_find(mixed, reference):
             assert "not reachable" in row["message"]
             continue
         sc_ = load_scenario("five_bar_paper", list(case.sets))
-        result = classify(sc_.mechanism, sc_.path, sc_.q0, Settings(**sc_.classify_options))
+        settings = Settings(**sc_.classify_options)  # numpy kernels, as the job pins them
+        result = classify(sc_.mechanism, sc_.path, sc_.q0, settings, compiled=False)
         assert row["result"] == result.status and row["closed"] == result.closed
         assert row["labels"] == " ".join(e.label for e in result.events)
         for kind, n in result.counts().items():

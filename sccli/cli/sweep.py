@@ -148,22 +148,33 @@ def sweep(
         report = _execute(job, todo, choice, checkpoint, len(cases), resumed, folder)
         wall = time.perf_counter() - started
         rows = checkpoint.ordered()
+    located = time.perf_counter()
     changes = _locate(spec, job, rows, probe, xtol) if locate else []
+    located = time.perf_counter() - located
     computed = len(rows) - resumed
     timing = {
         "wall_s": wall,
         "computed": computed,
         "resumed": resumed,
-        "cases_per_s": computed / wall if wall > 0 else None,
+        "cases_per_s": computed / wall if computed and wall > 0 else None,
         "engine": report.engine,
         "workers": report.workers,
         "chunk": report.chunk,
         "kernels": job.kernels,
+        "locate_s": located if locate else None,
+        "locate_evaluations": sum(c.evaluations for c in changes),
     }
+    if not computed:
+        timing["cases_per_s_reason"] = "no case was computed by this run (all from the checkpoint)"
+    if not locate:
+        timing["locate_s_reason"] = "no --locate"
     hits = _hits(rows, wanted, fail_failed)
-    fail_doc = {"kinds": fail_on, "cases": len(hits)} if fail_on else None
-    paths = _write(spec, rows, timing, changes, fail_doc, folder, plot, plot_format, probe)
-    _show(spec, rows, timing, changes, paths, fmt)
+    fail_doc = {"kinds": fail_on, "cases": len(hits), "listed": [r["case"] for r, _ in hits[:20]]}
+    from sccli.report.sweep import document
+
+    data = document(spec, rows, timing, changes, fail_doc)
+    paths = _write(spec, rows, data, changes, folder, plot, plot_format, probe)
+    _show(spec, rows, data, changes, paths, fmt)
     if report.lost or len(rows) < len(cases):
         lost = len(cases) - len(rows)
         first = "; ".join(f"cases from {i} ({n}): {m}" for i, n, m in report.lost[:SHOWN])
@@ -294,13 +305,12 @@ def _locate(spec, job, rows, probe, xtol):
                           tol, near, measures)  # fmt: skip
 
 
-def _write(spec, rows, timing, changes, fail_doc, folder, plot, fmt, probe):
+def _write(spec, rows, data, changes, folder, plot, fmt, probe):
     from sccli.report import sweep as report
     from sccli.report.files import to_json, write_set
     from sccli.sweep.rows import columns
 
     names = spec.columns
-    data = report.document(spec, rows, timing, changes, fail_doc)
     files = {folder / "sweep.csv": report.sweep_csv(rows, columns(names, spec.run)),
              folder / "events.csv": report.events_csv(rows, names, spec.run),
              folder / "sweep.json": to_json(data)}  # fmt: skip
@@ -318,11 +328,11 @@ def _write(spec, rows, timing, changes, fail_doc, folder, plot, fmt, probe):
     return paths
 
 
-def _show(spec, rows, timing, changes, paths, fmt):
+def _show(spec, rows, data, changes, paths, fmt):
     from sccli.report import sweep as report
     from sccli.report.files import to_json
 
-    data = report.document(spec, rows, timing, changes)
+    timing = data["timing"]
     if fmt == "json":
         echo_raw(to_json(data))
         return

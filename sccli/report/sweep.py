@@ -68,6 +68,7 @@ def failures(rows: list[dict]) -> list[dict]:
 
 
 def document(spec, rows: list[dict], timing: dict, changes=(), fail_on=None) -> dict:
+    """The ``sccli.sweep/1`` document; ``fail_on`` is ``{"kinds", "cases", "listed"}``."""
     """The ``sweep.json`` summary."""
     bad = failures(rows)
     labels = Counter(e["label"] for r in rows for e in r.get("events", []))

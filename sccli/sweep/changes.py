@@ -75,11 +75,14 @@ class Change:
     minimiser: float = math.nan
 
     def to_dict(self) -> dict:
-        return {"kind": self.kind, "at": self.at, "bracket": list(self.bracket),
-                "before": self.before, "after": self.after, "measure": self.measure,
-                "value": self.value, "labels": self.labels, "isolated": self.isolated,
-                "window": list(self.window), "minimiser": self.minimiser,
-                "evaluations": self.evaluations}  # fmt: skip
+        out = {"kind": self.kind, "at": self.at, "bracket": list(self.bracket),
+               "before": self.before, "evaluations": self.evaluations}  # fmt: skip
+        if self.kind == "topology":
+            out.update(after=self.after, isolated=self.isolated)
+        else:
+            out.update(measure=self.measure, value=self.value, labels=self.labels,
+                       window=list(self.window), minimiser=self.minimiser)  # fmt: skip
+        return out
 
 
 def signature(row: dict) -> str:
