@@ -15,10 +15,21 @@ EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 runner = CliRunner()
 
 
-@pytest.mark.parametrize("path", sorted(EXAMPLES.glob("*.yaml")), ids=lambda p: p.stem)
+SWEEPS = sorted(EXAMPLES.glob("sweep_*.yaml"))
+
+
+@pytest.mark.parametrize(
+    "path", sorted(set(EXAMPLES.glob("*.yaml")) - set(SWEEPS)), ids=lambda p: p.stem
+)
 def test_every_example_loads(path):
     r = runner.invoke(app, ["show", str(path)])
     assert r.exit_code == 0, r.output
+
+
+@pytest.mark.parametrize("path", SWEEPS, ids=lambda p: p.stem)
+def test_every_sweep_example_checks(path):
+    r = runner.invoke(app, ["sweep", str(path), "--dry-run"])
+    assert r.exit_code == 0 and " cases of " in r.stdout, r.output
 
 
 def test_bifurcation_example_is_refused_by_a_ci_gate():

@@ -99,6 +99,7 @@ def sweep(
     fmt: Annotated[
         str, typer.Option("--format", "-f", help="Output format: table or json.")
     ] = "table",
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="Print only the summary.")] = False,
     sweep_sets: Annotated[
         list[str],
         typer.Option(
@@ -174,7 +175,7 @@ def sweep(
 
     data = document(spec, rows, timing, changes, fail_doc)
     paths = _write(spec, rows, data, changes, folder, plot, plot_format, probe)
-    _show(spec, rows, data, changes, paths, fmt)
+    _show(spec, rows, data, changes, paths, "quiet" if quiet and fmt == "table" else fmt)
     if report.lost or len(rows) < len(cases):
         lost = len(cases) - len(rows)
         first = "; ".join(f"cases from {i} ({n}): {m}" for i, n, m in report.lost[:SHOWN])
@@ -336,6 +337,8 @@ def _show(spec, rows, data, changes, paths, fmt):
     if fmt == "json":
         echo_raw(to_json(data))
         return
+    if fmt == "quiet":
+        return out.print(report.summary_line(data), soft_wrap=True)
     out.print(report.summary_table(data))
     if changes:
         out.print(report.changes_table(changes, spec.columns[0]))

@@ -104,6 +104,13 @@ def _failure(row: dict, names: list[str]) -> dict:
     return {"case": row["case"], "values": values, **{k: row[k] for k in keep}}
 
 
+def summary_line(data: dict) -> str:
+    """One line: cases per status and the events met."""
+    status = ", ".join(f"{k} {v}" for k, v in data["status"].items())
+    met = ", ".join(f"{k} in {v['cases']}" for k, v in data["events"].items()) or "no event"
+    return f"{data['name']}: {data['done']} of {data['cases']} cases ({status}); cases with {met}"
+
+
 def summary_table(data: dict) -> Table:
     """Rich table: cases per status, events per label, timing."""
     t = Table(title=f"{data['name']}: {data['done']} of {data['cases']} cases ({data['run']})",
