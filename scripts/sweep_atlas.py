@@ -85,7 +85,7 @@ def s2_angles() -> list[float]:
 
 def geometry() -> list[tuple[float, str, str]]:
     half = math.degrees(math.asin(M / abs(START[1])))
-    rows = [(a, "S3", "tangent to a chain's inner circle |p - B_i| = 0.12") for a in s3_angles()]
+    rows = [(a, "S3", "tangent to a chain's inner circle, radius 0.12") for a in s3_angles()]
     rows += [(a, "S4", "through (0, -1.8693), both chains fully extended") for a in s4_angles()]
     for a in s2_angles():
         common = min(abs(a - 90.0 + half), abs(a - 90.0 - half)) < 1e-6
@@ -100,38 +100,57 @@ def table(changes: list[dict], truth: list[tuple[float, str, str]]) -> str:
              " | kind | difference (deg) |", "|---|---|---|---|---|---|"]  # fmt: skip
     for c in changes:
         at = c["at"]
-        a, kind, what = min(truth, key=lambda t: abs(t[0] - at))
+        seen = f"`{c['before']}`"
+        if c["kind"] == "topology":
+            seen += f" / `{c['after']}`"
+        a, kind, what = _match(at, seen, truth)
         if c["kind"] == "topology":
             how = f"bisection, bracket {c['bracket'][1] - c['bracket'][0]:.0e} wide"
-            seen = f"`{c['before']}` / `{c['after']}`"
         else:
             w = c["window"]
-            how = (f"min {c['measure']} = {c['value']:.1e}; window {w[0]:.4f}..{w[1]:.4f}"
-                   if w else f"min {c['measure']} = {c['value']:.1e}")  # fmt: skip
-            seen = f"`{c['before']}`"
+            how = f"minimum of {c['measure']}: {c['value']:.1e}"
+            if w:
+                how += f"; below tol over {w[1] - w[0]:.1e} deg, centred"
         lines.append(f"| {at:.7f} | {how} | {seen} | {a:.7f} | {kind}: {what} |"
                      f" {abs(at - a):.1e} |")  # fmt: skip
     return "\n".join(lines)
 
 
+def _match(at: float, seen: str, truth):
+    """The geometric angle nearest ``at``; among those at the same place, one of a kind the
+    sweep saw there (before the change first: at an isolated S4 line that is the S4)."""
+    best = min(abs(t[0] - at) for t in truth)
+    near = [t for t in truth if abs(t[0] - at) <= best + 1e-6]
+    before = seen.split(" / ")[0]
+    return next((t for t in near if t[1] in before), next((t for t in near if t[1] in seen),
+                                                          near[0]))  # fmt: skip
+
+
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, default=None, help="keep the sweep folder here")
+    parser.add_argument(
+        "--table-only",
+        action="store_true",
+        help="rewrite the table from DIR/sweep.json of an earlier --out DIR run",
+    )
     args = parser.parse_args(argv)
     out = args.out or Path(tempfile.mkdtemp(prefix="sccli-atlas-"))
-    cmd = [sys.executable, "-m", "sccli", "sweep", str(SWEEP), "--locate", "--out", str(out),
-           "--format", "json"]  # fmt: skip
-    run = subprocess.run(cmd, capture_output=True, text=True, check=True)
-    doc = json.loads(run.stdout)
+    if args.table_only:
+        doc = json.loads((out / "sweep.json").read_text())
+    else:
+        cmd = [sys.executable, "-m", "sccli", "sweep", str(SWEEP), "--locate", "--out",
+               str(out), "--format", "json"]  # fmt: skip
+        doc = json.loads(subprocess.run(cmd, capture_output=True, text=True, check=True).stdout)
     shutil.copyfile(out / "atlas.png", FIGURE)
     text = DOC.read_text()
     head, rest = text.split(BEGIN)
     _, tail = rest.split(END)
     timing = doc["timing"]
     body = (f"\n{table(doc['changes'], geometry())}\n\n"
-            f"({doc['cases']} cases in {timing['wall_s']:.1f} s on {timing['engine']}, then"
-            f" {sum(c['evaluations'] for c in doc['changes'])} more classifications to locate"
-            " the changes.)\n")  # fmt: skip
+            f"({doc['cases']} cases in {timing['wall_s']:.1f} s ({timing['engine']}, kernels"
+            f" {timing['kernels']}), then {timing['locate_evaluations']} more classifications"
+            f" in {timing['locate_s']:.0f} s to locate the changes.)\n")  # fmt: skip
     DOC.write_text(head + BEGIN + body + END + tail)
     print(f"wrote {FIGURE} and {DOC}")
 
