@@ -192,3 +192,12 @@ def test_a_busy_folder_is_refused(tmp_path):
 def test_help_lists_the_command():
     r = runner.invoke(app, ["sweep", "--help"])
     assert r.exit_code == 0 and "--scheduler" in r.stdout and "--fail-on" in r.stdout
+
+
+def test_the_command_line_does_not_load_dask_until_a_cluster_is_used():
+    code = (
+        "import sys, sccli.cli, sccli.sweep.engine, sccli.sweep.work; "
+        "print(sorted(m for m in ('dask', 'distributed') if m in sys.modules))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"

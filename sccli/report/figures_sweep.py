@@ -66,7 +66,7 @@ def plot_sweep(spec, rows: list[dict], folder: Path, fmt: str = "png", changes=(
     if len(names) == 1:
         fig = _one(spec, rows, axes[0], names[0], changes, tolerances)
     else:
-        fig = _two(spec, rows, axes, names)
+        fig = _two(spec, rows, axes, names, tolerances)
     return [style.save_figure(fig, path, fmt)]
 
 
@@ -147,9 +147,11 @@ def _mark_changes(top, bottom, changes, x) -> None:
                  va="bottom", transform=top.get_xaxis_transform())  # fmt: skip
 
 
-def _two(spec, rows, axes, names):
+def _two(spec, rows, axes, names, tolerances):
+    tol = tolerances[0]
     counts = [k for k in KINDS_SHOWN if any(r.get(f"n_{k}") for r in rows)]
-    measures = [m for m in MEASURES if any(np.isfinite(_num(r.get(f"min_{m}"))) for r in rows)]
+    # a measure below tol everywhere (exact S1 points on every curve) has nothing to show
+    measures = [m for m in MEASURES if any(_num(r.get(f"min_{m}")) >= tol for r in rows)]
     panels = [("count", k) for k in counts] + [("measure", m) for m in measures]
     panels = panels or [("count", "S1")]
     ncols = min(3, len(panels))
@@ -165,7 +167,8 @@ def _two(spec, rows, axes, names):
             z = np.array([_num(r.get(f"n_{key}")) for r in rows])
             title, cmap, vmin = f"number of {key}", "viridis", 0
         else:
-            z = np.log10(np.array([_num(r.get(f"min_{key}")) for r in rows]))
+            z = np.array([_num(r.get(f"min_{key}")) for r in rows])
+            z = np.log10(np.maximum(z, tol * FLOOR))
             title, cmap, vmin = f"log10 min {key} measure ({MEASURES[key]})", "magma", None
         z = np.where(np.array([r["status"] == "ok" for r in rows]), z, np.nan)
         if grid is not None:
@@ -180,7 +183,8 @@ def _two(spec, rows, axes, names):
         ax.set_xlabel(names[0])
         ax.set_ylabel(names[1])
         ax.grid(False)
-    fig.suptitle(_labels(spec) + "; white lines: the exact events change", fontsize=9)
+    fig.suptitle(_labels(spec) + f"; white lines: the exact events change; measures below"
+                 f" {tol * FLOOR:g} drawn at {tol * FLOOR:g}", fontsize=9)  # fmt: skip
     fig.tight_layout()
     return fig
 
