@@ -201,3 +201,18 @@ def test_the_command_line_does_not_load_dask_until_a_cluster_is_used():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]"
+
+
+def test_the_progress_counts_cases_failures_and_rate():
+    from rich.console import Console
+
+    from sccli.cli.sweep_progress import SweepProgress
+
+    bar = SweepProgress(10, 4, Console(file=io.StringIO(), force_terminal=True))
+    bar.tick()
+    bar.tick()
+    assert bar.done + bar.pending == 6 and bar.rate > 0
+    bar.rows([{"status": "ok"}, {"status": "exit-2"}, {"status": "ok"}])  # 2 computed + 1 invalid
+    assert (bar.done, bar.pending, bar.failures) == (7, 0, 1)
+    assert bar.bar.tasks[0].completed == 7 and bar.bar.tasks[0].fields["failures"] == 1
+    bar.close()

@@ -158,3 +158,26 @@ def test_compiled_kernels_pinned_for_the_sweep_give_the_same_bits_everywhere(mix
     whole = collect(job, cases, engine.Choice("sync", chunk=6))[1]
     spread = collect(job, cases, engine.Choice(scheduler=cluster.scheduler_address, chunk=2))[1]
     assert text(one) == text(whole) == text(spread)
+
+
+def test_a_track_sweep_records_the_track_metrics(tmp_path, monkeypatch):
+    from sccli.motion.track import track
+
+    doc = {"scenario": "five_bar_paper", "run": "track",
+           "vary": {"path.angle": ["130deg", "135deg"]}}  # fmt: skip
+    sets = ("run.duration=1.0", "run.rate=200")
+    spec = load_sweep(write_sweep(tmp_path, doc), sets)
+    job = Job(ScenarioSource.of(spec.scenario), spec.sets, spec.run, tuple(spec.columns))
+    rows = collect(job, list(Cases(spec)), engine.Choice("sync"))[1]
+    monkeypatch.setenv("SCCLI_KERNELS", "numpy")  # as the job pins it
+    for case, row in zip(Cases(spec), rows, strict=True):
+        sc_ = load_scenario("five_bar_paper", [*sets, *case.sets])
+        result = track(sc_.mechanism, sc_.path, sc_.q0, sc_.track_settings, *sc_.tolerances)
+        assert row["status"] == "ok" and row["result"] == result.status == "completed"
+        assert row["max_joint_speed"] == result.max_joint_speed
+        assert row["final_eta"] == result.final_eta and row["t_end"] == 1.0
+        assert row["max_eta_after_transient"] == result.max_eta_after_transient
+        assert row["labels"] == " ".join(p.point.label for p in result.events)
+        if result.events:
+            assert row["first_t"] == result.events[0].t
+    assert "first_arc" not in rows[0] and "closed" not in rows[0]

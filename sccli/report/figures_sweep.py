@@ -21,11 +21,10 @@ from pathlib import Path
 import numpy as np
 
 from sccli.core import sc
+from sccli.curve.classify import KINDS
 from sccli.report import style
 from sccli.sweep.changes import signature
 from sccli.sweep.rows import MEASURES
-
-KINDS_SHOWN = ("S1", "S2", "S3", "S4")
 
 
 def axis_values(values) -> np.ndarray | None:
@@ -149,7 +148,7 @@ def _mark_changes(top, bottom, changes, x) -> None:
 
 def _two(spec, rows, axes, names, tolerances):
     tol = tolerances[0]
-    counts = [k for k in KINDS_SHOWN if any(r.get(f"n_{k}") for r in rows)]
+    counts = [k for k in KINDS if any(r.get(f"n_{k}") for r in rows)]
     # a measure below tol everywhere (exact S1 points on every curve) has nothing to show
     measures = [m for m in MEASURES if any(_num(r.get(f"min_{m}")) >= tol for r in rows)]
     panels = [("count", k) for k in counts] + [("measure", m) for m in measures]

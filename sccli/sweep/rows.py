@@ -30,6 +30,8 @@ from sccli.curve.classify import KINDS
 #: curve sample attribute; the located events carry it as ``measures[name]`` or
 #: ``measures[name + "_min"]``).
 MEASURES = {"theta": "S1", "s": "S2", "nu": "S3/S4"}
+if "P" in KINDS:  # platform singularities, where the classifier reports them
+    MEASURES["p"] = "P"
 #: Row status from the one-by-one command's exit code.
 STATUS = {0: "ok", 2: "exit-2", 3: "exit-3"}
 NAN = float("nan")
@@ -90,8 +92,9 @@ def outcome_row(case, outcome, run: str, names: list[str]) -> dict:
 
 def smallest_measure(result, name: str) -> float:
     """Smallest ``name`` measure over a classification's curve samples and located events."""
-    samples = np.asarray(getattr(result.curve, name, ()), dtype=float)
-    values = [float(samples.min())] if samples.size else []
+    samples = getattr(result.curve, name, None)
+    samples = np.asarray(() if samples is None else samples, dtype=float)
+    values = [float(np.nanmin(samples))] if samples.size and not np.isnan(samples).all() else []
     for e in result.events:
         m = e.measures.get(name, e.measures.get(f"{name}_min"))
         if m is not None:
