@@ -5,8 +5,9 @@
   cores (one thread each: the work is Python and NumPy on small arrays);
 * a scheduler address (``--scheduler tcp://HOST:PORT`` or ``DASK_SCHEDULER_ADDRESS``) - an
   existing cluster, whose workers have the same ``sccli`` installed;
-* ``auto`` (the default) - the first few cases (:data:`PROBE_CASES` after the first, which
-  pays for imports) run here and are timed; when the rest would take less than
+* ``auto`` (the default) - a sweep of more than ``BREAK_EVEN / MIN_CASE_SECONDS`` cases goes
+  to a local cluster at once; otherwise the first few cases (:data:`PROBE_CASES` after the
+  first, which pays for imports) run here and are timed; when the rest would take less than
   :data:`BREAK_EVEN` seconds in this process, the sweep stays here (starting a cluster costs
   about 3 s), else it moves to a local cluster.
 
@@ -38,6 +39,10 @@ WINDOW = 2
 #: ``auto`` moves to a local cluster only when the remaining work would take longer than
 #: this (seconds, in this process): twice the start-up of a two-worker cluster.
 BREAK_EVEN = 6.0
+#: Fewest seconds any case takes (a five-bar classification with compiled kernels takes
+#: about 10 ms): ``auto`` goes to a local cluster at once when even this adds up to more than
+#: :data:`BREAK_EVEN`, without timing cases here first.
+MIN_CASE_SECONDS = 2e-3
 #: Cases ``auto`` times in this process (after the first) before it decides.
 PROBE_CASES = 3
 #: Seconds a remote cluster may have no worker before the sweep gives up.
@@ -117,6 +122,8 @@ def execute(job: Job, cases: list, choice: Choice, done: Callable, tick=None) ->
     chunks = _chunks(cases, report.chunk)
     if choice.mode == "local" and workers > 0:
         return _local(job, chunks, workers, report, done)
+    if choice.mode == "auto" and workers > 1 and len(cases) * MIN_CASE_SECONDS > BREAK_EVEN:
+        return _local(job, chunks, workers, report, done)  # surely long: no probe here
     if choice.mode == "auto" and chunks and workers > 1:
         times = []
         while chunks and len(times) <= PROBE_CASES:
