@@ -202,12 +202,48 @@ def test_compiled_batches_equal_numpy(name, monkeypatch):
     np.testing.assert_array_equal(batched.profile_values(profile, t), [profile(x) for x in t])
 
 
-def test_jacobi_smallest_singular_value_at_rank_deficiency():
+def test_smallest_singular_value_of_the_scaled_jacobian_equals_lapacks():
+    """``sigma_min([b | diag(a)])`` by the secular equation, against numpy's SVD, also at
+    S3 (``a_k = b_k = 0``), S4 (two ``a_k = 0``), ties and widely spread scales."""
     rng = np.random.default_rng(3)
-    for n in range(2, 7):
-        a = rng.normal(size=(n + 1, n))
-        a[:, -1] = a[:, :-1] @ rng.normal(size=n - 1)  # rank n - 1
-        assert compiled.sigma_min(a.copy()) < 1e-14 * np.abs(a).max()
-        b = rng.normal(size=(n + 1, n))
-        expect = np.linalg.svd(b, compute_uv=False)[-1]
-        assert abs(compiled.sigma_min(b.copy()) - expect) <= 1e-14 * np.abs(b).max()
+    for trial in range(3000):
+        n = int(rng.integers(1, 7))
+        a = rng.normal(size=n) * 10.0 ** rng.uniform(-9, 0, n)
+        b = rng.normal(size=n) * 10.0 ** rng.uniform(-9, 0, n)
+        k = int(rng.integers(n))
+        if trial % 3 == 0:
+            a[k] = b[k] = 0.0  # a vanishing row: rank deficient
+        if trial % 5 == 0 and n > 1:
+            a[(k + 1) % n] = a[k] = 0.0
+        if trial % 7 == 0 and n > 1:
+            a[(k + 1) % n] = a[k]
+        m = np.concatenate([b[:, None], np.diag(a)], axis=1)
+        expect = np.linalg.svd(m, compute_uv=False)[-1]
+        got = compiled.sigma_min_diagonal(a, b)
+        assert abs(got - expect) <= 1e-15 * max(1.0, np.abs(m).max())
+
+
+@pytest.mark.parametrize("chunk", [1, 2, 7, 4096])
+def test_compiled_chunks_are_the_whole_run(chunk, monkeypatch):
+    """Chunks are consecutive, do not overlap, start with q0, and join to the float loop's
+    samples, also for a run that stops at the end of the path mid-chunk."""
+    from sccli.kernels.integrate import compiled_rk4_chunks
+    from sccli.motion.controller import sc_field
+    from sccli.motion.integrate import rk4
+    from sccli.motion.kernels import point_kernel
+    from sccli.motion.track import _range_stop
+
+    monkeypatch.setenv("SCCLI_KERNELS", "numba")
+    s = scenario("rpr3_line")
+    run = s.track_settings
+    stop = _range_stop(s.path)
+    chunks = compiled_rk4_chunks(s.mechanism, s.path, s.q0, run, stop, chunk=chunk)
+    parts = list(chunks)
+    assert all(len(t) <= chunk for t, _ in parts)
+    t = np.concatenate([p[0] for p in parts])
+    q = np.concatenate([p[1] for p in parts])
+    field = sc_field(point_kernel(s.mechanism, s.path), run.b, run.gain, run.normalize, True)
+    ref = rk4(field, s.q0, run.duration, run.rate, stop)
+    assert (chunks.status, chunks.message) == (ref.status, ref.message) and ref.status == "stopped"
+    np.testing.assert_array_equal(t, ref.t)
+    np.testing.assert_allclose(q, ref.q, rtol=0, atol=AGREE)
