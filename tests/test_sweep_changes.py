@@ -123,7 +123,7 @@ def test_the_five_bar_s3_and_s2_angles_agree_with_the_geometry(tmp_path):
     """A coarse sweep of the paper's line angle; --locate finds the topology change where the
     line touches chain 1's inner circle (S3), and the exact S2 between two grid angles."""
     doc = {"scenario": "five_bar_paper",
-           "vary": {"path.angle": ["40deg", "41.5deg", "43deg", "50deg", "54deg"]}}  # fmt: skip
+           "vary": {"path.angle": ["41deg", "41.5deg", "42.5deg", "52deg", "53deg"]}}  # fmt: skip
     path = write_sweep(tmp_path, doc)
     r = CliRunner().invoke(app, ["sweep", str(path), "--out", str(tmp_path / "out"), "--locate",
                                  "--xtol", "1e-7", "--no-plot", "-f", "json"])  # fmt: skip

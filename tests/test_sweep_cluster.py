@@ -63,14 +63,15 @@ def cluster(tmp_path):
             wait_until(lambda: len(client.nthreads()) == 2, "two workers")
         yield address, procs[1:]
     finally:
-        for p in procs[::-1]:
+        for p in procs[::-1]:  # the processes this fixture started, by handle
             if p.poll() is None:
                 p.terminate()
         for p in procs:
             try:
-                p.wait(timeout=20)
+                p.wait(timeout=5)
             except subprocess.TimeoutExpired:
                 p.kill()
+                p.wait(timeout=10)
         logs.close()
 
 

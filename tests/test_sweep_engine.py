@@ -114,8 +114,9 @@ def test_the_scheduler_address_comes_from_the_environment(mixed, reference, clus
     assert text(rows) == text(reference[:3])
 
 
-def test_an_unreachable_scheduler_is_an_engine_error(mixed):
+def test_an_unreachable_scheduler_is_an_engine_error(mixed, monkeypatch):
     _, job, cases = mixed
+    monkeypatch.setattr(engine, "CONNECT_TIMEOUT", 1.0)
     with pytest.raises(engine.EngineError, match="cannot reach the Dask scheduler"):
         engine.execute(job, cases[:1], engine.Choice(scheduler="tcp://127.0.0.1:9"), print)
 

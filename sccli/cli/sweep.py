@@ -27,6 +27,9 @@ from sccli.spec import SpecError
 
 #: Cases listed by --fail-on and on the terminal.
 SHOWN = 5
+#: Classifications --locate typically adds (for the choice of kernels): a few changes of
+#: about 30 evaluations each.
+LOCATE_WORK = 200
 
 
 def sweep(
@@ -139,7 +142,7 @@ def sweep(
         if dry_run:
             return _dry_run(spec, cases, scheduler, engine, workers)
         folder = output_dir(out_dir or Path("scp-out") / spec.name)
-        job = _job(spec, probe, len(cases))
+        job = _job(spec, probe, len(cases) + (LOCATE_WORK if locate else 0))
         checkpoint = stack.enter_context(_checkpoint(spec, job, folder, restart))
     choice = engines.Choice(engine, scheduler, workers, chunk)
     with stack:
@@ -195,10 +198,11 @@ def _load(sweep_file, sets, sweep_sets):
     return load_sweep(sweep_file, sets, sweep_sets)
 
 
-def _job(spec, probe, cases: int):
+def _job(spec, probe, work: int):
+    """The sweep's job; ``work`` counts the classifications (or runs) it will make."""
     from sccli.sweep.work import Job, ScenarioSource, kernel_mode
 
-    kernels = kernel_mode(spec.run, probe, cases)
+    kernels = kernel_mode(spec.run, probe, work)
     return Job(ScenarioSource.of(spec.scenario), spec.sets, spec.run, tuple(spec.columns), kernels)
 
 

@@ -45,6 +45,8 @@ BREAK_EVEN = 6.0
 MIN_CASE_SECONDS = 2e-3
 #: Cases ``auto`` times in this process (after the first) before it decides.
 PROBE_CASES = 3
+#: Seconds to wait for a remote scheduler to answer.
+CONNECT_TIMEOUT = 10.0
 #: Seconds a remote cluster may have no worker before the sweep gives up.
 NO_WORKER_TIMEOUT = 120.0
 _POLL = 2.0
@@ -191,7 +193,7 @@ def remote_client(address: str):
     from distributed import Client
 
     try:
-        client = Client(address, timeout="10s")
+        client = Client(address, timeout=f"{CONNECT_TIMEOUT}s")
     except (OSError, TimeoutError, ValueError) as e:
         raise EngineError(f"cannot reach the Dask scheduler at {address}: {e}") from None
     try:
