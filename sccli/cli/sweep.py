@@ -34,7 +34,7 @@ LOCATE_WORK = 200
 
 def sweep(
     sweep_file: Annotated[
-        Path,
+        str,
         typer.Argument(
             metavar="SWEEP", help="A sweep YAML file (scenario:, vary:, run:).", show_default=False
         ),
