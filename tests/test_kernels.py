@@ -17,7 +17,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from sccli.core import sc
+from sccli.core import locate, sc
 from sccli.curve.classify import Settings, classify
 from sccli.kernels.model import model
 from sccli.motion.track import track
@@ -96,7 +96,7 @@ def test_compiled_point_equals_linearize(name, s_value, seed):
     lin = CompiledCurve(curve, m).lin(curve.to_u(q))
     np.testing.assert_allclose(lin.d_pose, ref.d_pose, rtol=0, atol=AGREE)
     mine = sc.measures(lin)
-    for field in ("theta", "s_chain", "nu"):
+    for field in ("theta", "s_chain", "nu", "p", "p_det"):
         np.testing.assert_allclose(getattr(mine, field), getattr(theirs, field), atol=AGREE)
     eta_u, jac = CompiledCurve(curve, m).residual(curve.to_u(q))
     np.testing.assert_allclose(jac, ref.jacobian() / curve.scale, rtol=0, atol=AGREE)
@@ -133,11 +133,19 @@ def test_compiled_classify_agrees_on_every_built_in_scenario(name, monkeypatch):
     assert [(e.kind, e.near, e.chains) for e in fast.events] == [
         (e.kind, e.near, e.chains) for e in ref.events
     ]
+    # Two implementations agree to the tolerances of what they compute, not to the last bit:
+    # a root (sign change) is located to XTOL of its piece of curve (shorter than the length
+    # scale); a minimum's place is fixed by its function values only to ~sqrt(eps) (the
+    # measure's value there agrees to 1e-12); samples are corrector results (Curve.xtol).
+    curve = Curve(s.mechanism, s.path, s.q0)
     for a, b in zip(fast.events, ref.events, strict=True):
-        np.testing.assert_allclose(a.q, b.q, rtol=0, atol=AGREE)
-    # samples are corrector results: they agree to the corrector's tolerance (Curve.xtol)
-    xtol = Curve(s.mechanism, s.path, s.q0).xtol
-    np.testing.assert_allclose(fast.curve.q, ref.curve.q, rtol=0, atol=10 * xtol)
+        assert a.test == b.test
+        if a.test.startswith("local minimum"):
+            assert abs(a.measure - b.measure) <= AGREE
+            np.testing.assert_allclose(a.q, b.q, rtol=0, atol=1e-7 * curve.length)
+        else:
+            np.testing.assert_allclose(a.q, b.q, rtol=0, atol=locate.XTOL * curve.length)
+    np.testing.assert_allclose(fast.curve.q, ref.curve.q, rtol=0, atol=10 * curve.xtol)
 
 
 def test_policy_keeps_numba_off_short_runs(monkeypatch):
@@ -193,7 +201,7 @@ def test_compiled_batches_equal_numpy(name, monkeypatch):
     ref_m, ref_r = sc.measures(lin), sc_rate(lin, b, s.track_settings.gain, False)
     monkeypatch.setattr(batched, "loaded", lambda: True)
     got_m, got_r = sc.measures(lin), sc_rate(lin, b, s.track_settings.gain, False)
-    for field in ("theta", "s_chain", "s", "nu"):
+    for field in ("theta", "s_chain", "s", "nu", "p", "p_det"):
         np.testing.assert_allclose(getattr(got_m, field), getattr(ref_m, field), atol=AGREE)
     scale = np.abs(ref_r).max()
     np.testing.assert_allclose(got_r, ref_r, rtol=0, atol=AGREE * max(1.0, scale))

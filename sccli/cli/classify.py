@@ -27,7 +27,7 @@ from sccli.spec.fields import Field
 
 FORMATS = ("table", "json", "csv")
 #: Tokens accepted by --fail-on: kinds, relations, and their near- variants.
-FAIL_TOKENS = ("S1", "S2", "S3", "S4", "A", "B")
+FAIL_TOKENS = ("S1", "S2", "S3", "S4", "P", "A", "B")
 _CLI = "command line"
 
 
@@ -73,11 +73,26 @@ def classify(
         typer.Option(
             "--fail-on",
             metavar="KINDS",
-            help="Exit 1 if an event of these kinds is found, e.g. S3,S4 or B. Kinds S1-S4, "
-            "relations A/B; near-events count only when named, e.g. near-S2.",
+            help="Exit 1 if an event of these kinds is found, e.g. S3,S4 or B. Kinds S1-S4 and "
+            "P (platform singularity), relations A/B; near-events count only when named, "
+            "e.g. near-S2, near-P.",
         ),
     ] = "",
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="Print only the summary.")] = False,
+    branches: Annotated[
+        bool,
+        typer.Option(
+            "--branches",
+            help="Continue past every Type B point (S3/S4) along every branch and report the "
+            "branch graph (JSON schema sccli.classify/2 with a branches section).",
+        ),
+    ] = False,
+    max_points: Annotated[
+        int,
+        typer.Option(
+            "--max-branch-points", help="With --branches: at most this many Type B points [8]."
+        ),
+    ] = 8,
     plot: PlotOption = False,
     plot_format: PlotFormatOption = "png",
     sets: SetOption = None,
@@ -95,18 +110,27 @@ def classify(
         plot_format = check_plot_format(plot_format, plot)
         sc_ = load_scenario(scenario, sets or [])
         settings = Settings(**_settings(sc_, direction, tol, near_tol, max_arc))
+        if max_points < 1:
+            raise SpecError(f"--max-branch-points: expected a positive integer, got {max_points}")
         folder = Path(out_dir) if out_dir is not None else Path("scp-out") / sc_.name
         if out_dir is not None or plot:
             output_dir(folder)
     result = run(sc_.mechanism, sc_.path, sc_.q0, settings)
     data = report.document(result, sc_.name, sc_.mechanism.name, sc_.path.describe())
+    graph = None
+    if branches:
+        from sccli.branches.graph import branch_graph
+        from sccli.report.branches import add_to_document
+
+        graph = branch_graph(sc_.mechanism, sc_.path, result, settings, max_points)
+        data = add_to_document(data, graph)
     if out_dir is not None:
         write_set({folder / "events.csv": report.events_csv(result),
                    folder / "classify.json": to_json(data)})  # fmt: skip
     if plot:
         from sccli.report.figures_classify import plot_classify
 
-        figures = plot_classify(sc_.mechanism, sc_.path, result, folder, plot_format)
+        figures = plot_classify(sc_.mechanism, sc_.path, result, folder, plot_format, graph)
         if fmt == "table" and not quiet:
             out.print(f"wrote {', '.join(str(f.path) for f in figures.values())}", soft_wrap=True)
     summary = report.summary_line(result)
@@ -121,6 +145,14 @@ def classify(
         out.print(f"{sc_.path.describe()}; {result.start_note}", soft_wrap=True)
         out.print(report.render_table(result, title, out.width))
         out.print(summary, soft_wrap=True)
+        if graph is not None:
+            from sccli.report.branches import render_edges, render_points
+
+            out.print(render_points(graph, out.width))
+            out.print(render_edges(graph, out.width))
+            out.print(f"Branch graph {graph.status}: {graph.message}", soft_wrap=True)
+    if graph is not None and graph.status == "failed":
+        fail(EXIT_COMPUTE, f"the branch graph could not be completed: {graph.message}")
     if not result.success:
         fail(EXIT_COMPUTE, f"the trace could not be completed: {result.message}")
     hits = [e for e in result.events if _matches(e, wanted)]
@@ -138,7 +170,7 @@ def _fail_tokens(text: str) -> set[str]:
         base = raw[5:].upper() if near else raw.upper()
         if base not in FAIL_TOKENS:
             raise SpecError(
-                f"--fail-on: unknown kind {raw!r}; expected S1, S2, S3, S4, A or B,"
+                f"--fail-on: unknown kind {raw!r}; expected S1, S2, S3, S4, P, A or B,"
                 " optionally as near-S2 etc."
             )
         tokens.add(f"near-{base}" if near else base)

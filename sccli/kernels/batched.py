@@ -58,7 +58,8 @@ def measures(lin):
         return None
     if lin.eta.ndim == 1:
         one = measures(_batch_of_one(lin))
-        return sc.Measures(one.theta[0], None, one.s_chain[0], one.s[0], one.nu[0])
+        return sc.Measures(one.theta[0], None, one.s_chain[0], one.s[0], one.nu[0],
+                           one.p[0], one.p_det[0])  # fmt: skip
     from sccli.kernels import compiled
 
     count, n = lin.eta.shape
@@ -74,7 +75,8 @@ def measures(lin):
         np.ascontiguousarray(lin.d_theta), np.asarray(lin.twist_weights, dtype=float),
         np.asarray(lin.actuator_scale, dtype=float), theta, s_chain, s, nu,
     )  # fmt: skip
-    return sc.Measures(theta, None, s_chain, s, nu)
+    # the platform measures (an SVD of D_p phi, no structure to exploit) stay numpy's
+    return sc.Measures(theta, None, s_chain, s, nu, *sc.platform_measures(lin))
 
 
 def _batch_of_one(lin):
