@@ -37,6 +37,15 @@ def test_bisection_brackets_a_step_within_xtol():
     assert c.evaluations == math.ceil(math.log2(1.0 / 1e-9))
 
 
+def test_several_changes_between_two_grid_values_are_all_located():
+    def evaluate(x):
+        return row(labels=["S1"] * (1 + (x >= 0.3) + (x >= 0.6)))
+
+    changes = locate_changes([0.0, 1.0], [evaluate(0.0), evaluate(1.0)], evaluate, 1e-9)
+    assert [round(c.at, 8) for c in changes] == [0.3, 0.6]
+    assert [c.after for c in changes] == ["closed: S1 S1", "closed: S1 S1 S1"]
+
+
 def test_a_signature_at_one_value_only_is_one_isolated_change():
     def evaluate(x):
         return row("stalled", ["S4"]) if x == 0.5 else row(labels=["S1"])
@@ -129,11 +138,16 @@ def test_the_five_bar_s3_and_s2_angles_agree_with_the_geometry(tmp_path):
                                  "--xtol", "1e-7", "--no-plot", "-f", "json"])  # fmt: skip
     assert r.exit_code == 0, r.output
     changes = json.loads(r.stdout)["changes"]
-    (topology,) = [c for c in changes if c["kind"] == "topology"]
+
+    # where the traced curve loses two of its four S1 points (P events come and go too)
+    def s1(sig):
+        return sig.split().count("S1")
+
+    topologies = [c for c in changes if c["kind"] == "topology"]
+    (topology,) = [c for c in topologies if (s1(c["before"]), s1(c["after"])) == (4, 2)]
     s3 = tangent_angles()[0]  # 52.4933 deg
     assert topology["bracket"][0] - 1e-6 <= s3 <= topology["bracket"][1] + 1e-6, topology
     assert topology["bracket"][1] - topology["bracket"][0] <= 1e-7
-    assert (topology["before"], topology["after"]) == ("closed: S1 S1 S1 S1", "closed: S1 S1")
     (s2,) = [c for c in changes if c["kind"] == "touch" and c["measure"] == "min_s"]
     assert s2["labels"].split().count("S2") == 1 and s2["value"] < 1e-6
     assert s2["at"] == pytest.approx(common_elbow_s2_angles()[0], abs=1e-5), s2

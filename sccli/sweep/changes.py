@@ -5,7 +5,10 @@ Two kinds of change, both found on the sweep's grid and then refined on the para
 * **topology** - neighbouring cases whose :func:`signature` differs (the result's status and
   the exact events in order along the curve, near-events left out: they come and go with a
   tolerance, not with the curve). Located by bisection on the parameter until the bracket
-  is at most ``xtol`` wide; the two signatures on either side are reported. A signature
+  is at most ``xtol`` wide; the two signatures on either side are reported. When the
+  signature found there is not yet the neighbour's, the bisection goes on from that bracket
+  to the neighbour, so several changes between two grid values are all located (at most
+  :data:`MAX_CHANGES`). A signature
   that holds at a single parameter value only (an S4 point on the path at exactly one
   angle) gives two brackets that meet: they are reported as one isolated change.
 * **touch** - a local minimum on the grid of a smallest-measure column (``min_s``, ...)
@@ -32,6 +35,8 @@ from sccli.core import sc
 
 #: Most evaluations one located change may take.
 MAX_EVALUATIONS = 200
+#: Most changes located between two neighbouring grid values.
+MAX_CHANGES = 8
 
 
 @dataclass(frozen=True)
@@ -112,8 +117,13 @@ def locate_changes(xs, rows, evaluate: Callable, xtol: float, tol=sc.TOL, near_t
     out: list[Change] = []
     sigs = [signature(r) for r in rows]
     for i in range(len(xs) - 1):
-        if sigs[i] != sigs[i + 1]:
-            out.append(bisect(evaluate, xs[i], xs[i + 1], sigs[i], sigs[i + 1], xtol))
+        lo, sig = xs[i], sigs[i]
+        for _ in range(MAX_CHANGES):  # every change between the two, in order
+            if sig == sigs[i + 1]:
+                break
+            c = bisect(evaluate, lo, xs[i + 1], sig, sigs[i + 1], xtol)
+            out.append(c)
+            lo, sig = c.bracket[1], c.after
     out = _join_isolated(out, xtol)
     for name in measures:
         values = [_number(r.get(name)) for r in rows]
