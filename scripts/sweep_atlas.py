@@ -102,10 +102,17 @@ def table(changes: list[dict], truth: list[tuple[float, str, str]]) -> str:
         at = c["at"]
         seen = f"`{c['before']}`"
         if c["kind"] == "topology":
-            seen += f" / `{c['after']}`"
+            held = "".join(f" / at it: `{t}`" for t in c.get("through", []))
+            seen += f"{held} / `{c['after']}`"
+            if not held and _without_p(c["before"]) == _without_p(c["after"]):
+                lines.append(f"| {at:.7f} | bisection | {seen} | - | P events appear or go (the"
+                             " line touches the locus where the rods are collinear); not derived"
+                             " here | - |")  # fmt: skip
+                continue
         a, kind, what = _match(at, seen, truth)
         if c["kind"] == "topology":
             how = f"bisection, bracket {c['bracket'][1] - c['bracket'][0]:.0e} wide"
+            how += ", isolated" if c.get("isolated") else ""
         else:
             w = c["window"]
             how = f"minimum of {c['measure']}: {c['value']:.1e}"
@@ -114,6 +121,10 @@ def table(changes: list[dict], truth: list[tuple[float, str, str]]) -> str:
         lines.append(f"| {at:.7f} | {how} | {seen} | {a:.7f} | {kind}: {what} |"
                      f" {abs(at - a):.1e} |")  # fmt: skip
     return "\n".join(lines)
+
+
+def _without_p(signature: str) -> list[str]:
+    return [w for w in signature.split() if w != "P"]
 
 
 def _match(at: float, seen: str, truth):

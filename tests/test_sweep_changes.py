@@ -16,12 +16,15 @@ from sccli.sweep.changes import bisect, locate_changes, signature, touch
 
 
 def row(result="closed", labels=(), **extra):
-    events = [{"label": lab, "near": lab.startswith("near-")} for lab in labels]
+    events = [{"label": lab, "near": lab.startswith("near-"), "kind": lab.removeprefix("near-")}
+              for lab in labels]  # fmt: skip
     return {"result": result, "events": events, "labels": " ".join(labels), **extra}
 
 
 def test_signature_keeps_exact_events_and_the_status():
     assert signature(row("closed", ["S1", "near-S2", "S1"])) == "closed: S1 S1"
+    # an S2 comes and goes with tol: the touch search has it
+    assert signature(row("closed", ["S1", "S2", "P"])) == "closed: S1 P"
     assert signature(row("invalid")) == "invalid: (none)"
 
 
@@ -54,7 +57,8 @@ def test_a_signature_at_one_value_only_is_one_isolated_change():
     changes = locate_changes(xs, [evaluate(x) for x in xs], evaluate, 1e-9)
     assert len(changes) == 1 and changes[0].isolated
     assert changes[0].at == pytest.approx(0.5, abs=1e-9)
-    assert (changes[0].before, changes[0].after) == ("closed: S1", "stalled: S4")
+    assert (changes[0].before, changes[0].after) == ("closed: S1", "closed: S1")
+    assert changes[0].through == ("stalled: S4",)
 
 
 def test_a_dip_between_grid_values_is_found_by_minimisation():
@@ -87,7 +91,7 @@ def test_a_quadratic_touch_is_located_from_its_windows_not_its_noisy_minimum():
     assert change.window[0] < x0 < change.window[1]
     assert abs(centre - (x0 - k * half**2 / 2)) < 1e-4  # the biased centre, as derived
     assert abs(change.at - x0) < 1e-5  # 50x better
-    assert change.labels == "S2" and change.before == "closed: S2" and change.value < 1e-9
+    assert change.labels == "S2" and change.value < 1e-9
 
 
 def test_minima_already_singular_on_the_grid_are_not_searched_again():

@@ -58,7 +58,10 @@ class Change:
         ``touch``: the measure column; ``value``: its minimum.
     evaluations : int
     isolated : bool
-        The ``after`` signature holds at ``at`` only (two brackets met).
+        The results on both sides are the same: the change holds at ``at`` only.
+    through : tuple of str
+        Signatures met at ``at`` itself, between ``before`` and ``after`` (brackets that
+        meet: a bifurcation point where the flow stalls, for one parameter value).
     window : tuple of float
         ``touch`` below ``tol``: ``(lo, hi)`` between which the measure is below ``tol``
         (each end to ``xtol``); ``at`` is the extrapolated centre (:func:`_centre`).
@@ -78,21 +81,30 @@ class Change:
     labels: str = field(default="")
     window: tuple = ()
     minimiser: float = math.nan
+    through: tuple = ()
 
     def to_dict(self) -> dict:
         out = {"kind": self.kind, "at": self.at, "bracket": list(self.bracket),
                "before": self.before, "evaluations": self.evaluations}  # fmt: skip
         if self.kind == "topology":
-            out.update(after=self.after, isolated=self.isolated)
+            out.update(after=self.after, isolated=self.isolated, through=list(self.through))
         else:
             out.update(measure=self.measure, value=self.value, labels=self.labels,
                        window=list(self.window), minimiser=self.minimiser)  # fmt: skip
         return out
 
 
+#: Kinds left out of the signature: an S2 is a minimum of the ``s`` measure that dips below
+#: ``tol``, so it comes and goes with the tolerance, not with the curve (the touch search
+#: locates it).
+UNSIGNED = ("S2",)
+
+
 def signature(row: dict) -> str:
-    """``"closed: S1 S1 S1 S1"``: the result status and the exact (not near) events in order."""
-    exact = [e["label"] for e in row.get("events", []) if not e["near"]]
+    """``"closed: S1 S1 P P"``: the result status and the exact (not near) events in order,
+    S2 left out (:data:`UNSIGNED`)."""
+    exact = [e["label"] for e in row.get("events", [])
+             if not e["near"] and e["kind"] not in UNSIGNED]  # fmt: skip
     return f"{row['result']}: {' '.join(exact) or '(none)'}"
 
 
@@ -243,21 +255,19 @@ def _candidate(window, tol, near_tol) -> bool:
 
 
 def _join_isolated(changes: list[Change], xtol: float) -> list[Change]:
-    """Two brackets that meet, with the same signature outside: one isolated change."""
+    """Brackets that meet (within ``2 xtol``) are one change at one parameter value: before
+    the first, after the last, the signatures between them held at that value only
+    (``through``); ``isolated`` when the results are the same on both sides."""
     out: list[Change] = []
     for c in changes:
         prev = out[-1] if out else None
-        if (
-            prev is not None
-            and prev.kind == c.kind == "topology"
-            and prev.after == c.before
-            and c.bracket[0] - prev.bracket[1] <= 2 * xtol
-            and prev.before == c.after
-        ):
-            at = 0.5 * (prev.bracket[1] + c.bracket[0])
-            out[-1] = Change("topology", at, (prev.bracket[0], c.bracket[1]), prev.before,
-                             prev.after, evaluations=prev.evaluations + c.evaluations,
-                             isolated=True)  # fmt: skip
+        if (prev is not None and prev.kind == c.kind == "topology"
+                and c.bracket[0] - prev.bracket[1] <= 2 * xtol):  # fmt: skip
+            lo, hi = prev.bracket[0], c.bracket[1]
+            out[-1] = Change("topology", 0.5 * (lo + hi), (lo, hi), prev.before, c.after,
+                             evaluations=prev.evaluations + c.evaluations,
+                             isolated=prev.before == c.after,
+                             through=(*prev.through, prev.after))  # fmt: skip
         else:
             out.append(c)
     return out
