@@ -97,7 +97,8 @@ def test_fail_on_lists_the_cases(mixed_run):
     r = sweep(str(path), "--out", str(out), "--fail-on", "S3", "-q")
     assert r.exit_code == 0
     (line,) = r.stdout.strip().splitlines()
-    assert line.startswith("sweep: 6 of 6 cases (exit-2 3, ok 3); cases with S1 in 2, S4 in 1")
+    assert line.startswith("sweep: 6 of 6 cases (exit-2 3, ok 3); cases with ")
+    assert "S1 in 2" in line and "S4 in 1" in line
     r = sweep(str(path), "--out", str(out), "--fail-on", "S5")
     assert r.exit_code == 2 and "--fail-on: unknown kind 'S5'" in r.stderr
 

@@ -74,7 +74,8 @@ def test_rows_record_what_one_by_one_runs_find(mixed, reference):
         # the smallest measures are at most every sample's and every located event's
         assert row["min_s"] <= result.curve.s.min() and row["min_nu"] <= result.curve.nu.min()
         for e in result.events:
-            deciding = {"S1": "min_theta", "S2": "min_s", "S3": "min_nu", "S4": "min_nu"}[e.kind]
+            deciding = {"S1": "min_theta", "S2": "min_s", "S3": "min_nu", "S4": "min_nu",
+                        "P": "min_p"}[e.kind]  # fmt: skip
             assert row[deciding] <= e.measure
     by_angle = {r["path.angle"]: r for r in reference if r["path.start.1"] == -1.5}
     # 90 deg: the line through (0, -sqrt(2.12^2 - 1)), both chains fully extended: S4, stalled

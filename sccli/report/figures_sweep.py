@@ -74,7 +74,7 @@ def _labels(spec) -> str:
 
 
 def _one(spec, rows, x, name, changes, tolerances):
-    fig, axs = style.new_figure(2, 1, size=(7.2, 6.4), sharex=True,
+    fig, axs = style.new_figure(2, 1, size=(7.2, 7.4 if changes else 6.4), sharex=True,
                                 gridspec_kw={"height_ratios": [3, 2]})  # fmt: skip
     top, bottom = axs[0, 0], axs[1, 0]
     shown = set()
@@ -90,8 +90,8 @@ def _one(spec, rows, x, name, changes, tolerances):
         lo = top.get_ylim()[0]
         top.plot(x[bad], np.full(bad.sum(), lo), "x", color=style.GREY, ms=4,
                  label="failed case", linestyle="none")  # fmt: skip
-    top.set_ylabel("s of the event (path parameter)")
-    top.set_title(_labels(spec), fontsize=9, pad=64 if changes else 6)
+    top.set_ylabel("s of each event")
+    top.set_title(_labels(spec), fontsize=9, pad=6)
     tol, near_tol = tolerances
     floor = tol * FLOOR
     for k, m in enumerate(MEASURES):
@@ -105,7 +105,7 @@ def _one(spec, rows, x, name, changes, tolerances):
         bottom.set_ylim(floor / 2, None)
         bottom.text(0.01, 0.2, f"below {floor:g} drawn at {floor:g}", fontsize=7,
                     color=style.GREY, transform=bottom.transAxes)  # fmt: skip
-    bottom.set_ylabel("smallest measure along the curve")
+    bottom.set_ylabel("smallest measure")
     bottom.set_xlabel(name)
     _mark_changes(top, bottom, changes, x)
     for ax in (top, bottom):
@@ -140,10 +140,12 @@ def _mark_changes(top, bottom, changes, x) -> None:
             groups[-1].append(at)
         else:
             groups.append([at])
-    for group in groups:
-        text = "/".join(dict.fromkeys(f"{at:.3f}" for at in group))
+    texts = ["/".join(dict.fromkeys(f"{at:.3f}" for at in group)) for group in groups]
+    for group, text in zip(groups, texts, strict=True):
         top.text(group[0], 1.01, text, rotation=90, fontsize=6.5, color=color, ha="center",
                  va="bottom", transform=top.get_xaxis_transform())  # fmt: skip
+    if texts:  # the title goes above the longest label (about 4.3 points per character)
+        top.set_title(top.get_title(), fontsize=9, pad=10 + 4.3 * max(map(len, texts)))
 
 
 def _two(spec, rows, axes, names, tolerances):
