@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../sccli/spec/scenario.schema.json
 # A constructed spatial Type B point: the Delta robot with chain 1's arm at -150 deg and its
 # rod in the plane of the arm and the actuator axis (d_11 = 0, at (1.0773, -0.2266, -0.049) m),
 # and a line through that point normal to the rod (j_s,1 = 0): an S3 point at s = 0.2, where

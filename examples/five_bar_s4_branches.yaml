@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../sccli/spec/scenario.schema.json
 # The S4 point of five_bar_bifurcation (both chains fully extended at (0, -1.8693) m), with
 # its branches. The line enters the lens where both chains reach, so two branches cross
 # there (both at the turning point of s); beside the lens the point would be isolated.

@@ -43,6 +43,7 @@ def sweep(
         Path,
         typer.Option(
             "--out",
+            "-o",
             metavar="DIR",
             help="Output folder: sweep.csv, events.csv, sweep.json, atlas figure and the"
             " checkpoint [default: ./scp-out/<sweep name>].",
