@@ -22,7 +22,10 @@ from sccli.spec.registry import BLOCKS
 from sccli.spec.scenario import PATH_BUILDERS, SCENARIO_DIR
 
 ROOT = Path(__file__).resolve().parent.parent
-SHIPPED = sorted(SCENARIO_DIR.glob("*.yaml")) + sorted((ROOT / "examples").glob("*.yaml"))
+#: Scenario files shipped (the examples' sweep_*.yaml are sweep files, checked in test_examples).
+SHIPPED = sorted(SCENARIO_DIR.glob("*.yaml")) + sorted(
+    p for p in (ROOT / "examples").glob("*.yaml") if not p.name.startswith("sweep_")
+)
 runner = CliRunner()
 
 

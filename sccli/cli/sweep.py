@@ -115,7 +115,7 @@ def sweep(
     ] = None,
     sets: SetOption = None,
 ) -> None:
-    """Classify (or track) every case of a sweep: a scenario with some fields varied.
+    """Classify or track every case of a family of scenarios: an atlas.
 
     Writes one row per case (sweep.csv), every event (events.csv), a summary (sweep.json) and
     an atlas figure; finished cases are checkpointed, so re-running the command continues."""
@@ -361,7 +361,7 @@ def _show(spec, rows, data, changes, paths, fmt):
 
 
 def _fail_tokens(text: str):
-    from sccli.cli.classify import _fail_tokens as kinds
+    from sccli.check.gates import fail_tokens as kinds
 
     parts = [t.strip() for t in text.replace(" ", ",").split(",") if t.strip()]
     failed = any(t.lower() == "failed" for t in parts)
@@ -380,9 +380,12 @@ def _hits(rows, wanted: set, failed: bool) -> list:
     return out
 
 
-def _matches(e: dict, wanted: set) -> bool:
-    prefix = "near-" if e["near"] else ""
-    return f"{prefix}{e['kind']}" in wanted or f"{prefix}{e['relation']}" in wanted
+def _matches(e: dict, wanted) -> bool:
+    from types import SimpleNamespace
+
+    from sccli.check.gates import matches
+
+    return matches(SimpleNamespace(**e), wanted)
 
 
 def _case_text(spec, row, why: str) -> str:
