@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Annotated
 
@@ -50,6 +51,36 @@ def _load(scenario: str, sets: list[str], **run):
     return with_run(scenario, sets or [], **run)
 
 
+def torque_limits(text: str | None, n: int):
+    """``--max-torque``: one positive number or ``n`` of them; None when not given."""
+    if text is None:
+        return None
+    import numpy as np
+    import yaml
+
+    try:
+        value = yaml.safe_load(text)
+    except yaml.YAMLError:
+        value = text
+    values = value if isinstance(value, list) else [value]
+    ok = all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in values)
+    if not ok or len(values) not in (1, n) or not all(0 < x < math.inf for x in values):
+        raise SpecError(
+            f"--max-torque: expected a positive number or {n} of them (one per actuator),"
+            f" got {text!r}"
+        )
+    return np.broadcast_to(np.array(values, dtype=float), (n,))
+
+
+def check_dynamics(scenario) -> None:
+    """Torques need inertial data: the mechanism's ``dynamics`` or the scenario's ``payload``."""
+    if scenario.dynamics is None:
+        raise SpecError(
+            f"{scenario.source}: --dynamics (run.dynamics): mechanism {scenario.mechanism.name!r}"
+            " has no 'dynamics' block and the scenario no 'payload' block; give one of them"
+        )
+
+
 def track(
     scenario: ScenarioArg,
     duration: Duration = None,
@@ -77,12 +108,25 @@ def track(
     plot: PlotOption = False,
     plot_format: PlotFormatOption = "png",
     sets: SetOption = None,
+    dynamics: Annotated[
+        bool, typer.Option("--dynamics", help="Also compute the motor torques (run.dynamics).")
+    ] = False,
+    max_torque: Annotated[
+        str,
+        typer.Option(
+            "--max-torque",
+            help="Exit 1 when an actuator's |tau| exceeds X (one number, or one per actuator"
+            " like [5,5]); implies --dynamics.",
+        ),
+    ] = None,
 ) -> None:
     """Simulate SC tracking (paper eq. 19) and write the trajectory.
 
     Writes trajectory.csv and summary.json under --out (with --plot, also the figures);
     prints the run's figures and the singular points passed (-f csv: those as CSV)."""
     from sccli.api import run_track
+    from sccli.report import torques as tor
+    from sccli.report.figures_torque import plot_torques
     from sccli.report.figures_track import plot_track
     from sccli.report.trajectory import passages_sheet, track_line, track_tables, write_track
 
@@ -95,17 +139,32 @@ def track(
             scenario, sets, duration=duration, b=b, gain=gain, rate=rate, integrator=integrator
         )
         run = sc_.track_settings
+        limits = torque_limits(max_torque, sc_.mechanism.n)
+        dynamics = dynamics or run.dynamics or limits is not None
+        if dynamics:
+            check_dynamics(sc_)
         folder = output_dir(out_dir or default_folder(sc_.name))
     with LazyProgress(f"tracking {sc_.name}", after="finding the singular points") as progress:
         tracking = run_track(sc_, progress)
         result, summary = tracking.result, tracking.to_dict()
+        torques = extra = None
+        if dynamics:
+            progress.stage("computing the motor torques")
+            torques, verdicts, summary["dynamics"] = tor.compute(
+                sc_, run, result, sc_.tolerances[0]
+            )
+            extra = (tor.torque_columns(sc_.mechanism.n), tor.torque_data(torques))
         try:
             progress.stage(f"writing {folder / 'trajectory.csv'}")
-            paths = write_track(folder, result, summary)
+            paths = write_track(folder, result, summary, extra)
             if plot:
                 progress.stage(f"drawing the figures into {folder}")
                 paths += [f.path for f in plot_track(sc_.mechanism, sc_.path, result, folder,
                                                      plot_format).values()]  # fmt: skip
+                if torques is not None:
+                    made = plot_torques(sc_.mechanism, sc_.path, result, torques, verdicts,
+                                        folder / f"torques.{plot_format}", plot_format)  # fmt: skip
+                    paths.append(made.path)
         except OSError as e:
             progress.close()
             fail(EXIT_COMPUTE, f"cannot write to {folder}: {e.strerror or e}")
@@ -117,10 +176,16 @@ def track(
         out.print(track_line(summary), markup=False)
     else:
         out.print(track_tables(summary, out.width, verbose))
+        if torques is not None:
+            out.print(tor.torque_table(summary["dynamics"]))
+            if summary["dynamics"]["events"]:
+                out.print(tor.verdict_table(summary["dynamics"]))
     if not quiet:
         wrote(paths)
     if not result.success:
         fail(EXIT_COMPUTE, f"tracking {result.status}: {result.message}")
+    if limits is not None and (why := tor.over_limit(summary["dynamics"], limits)):
+        fail(EXIT_CHECK, why)
     if max_error is not None:
         after = result.max_eta_after_transient
         if after is None:

@@ -48,6 +48,8 @@ class Spec:
 
 
 _PLACE = "metres; a list, or {r, angle, z} about the z axis"
+_DYNAMICS = Spec("dynamics", "block:dynamics", "Lumped inertial data for scp track --dynamics")
+_PER_CHAIN = "one number for every chain, or a list of one per chain"
 _RANGE = Spec("s_range", "range", "[lo, hi] range of the path parameter s (null: an open end)")
 
 BLOCKS: dict[str, tuple[Spec, ...]] = {
@@ -60,6 +62,8 @@ BLOCKS: dict[str, tuple[Spec, ...]] = {
         Spec("start", "block:start", "Where the run starts (default: s = 0, modes all +1)"),
         Spec("run", "block:run", "Settings of scp track and scp compare"),
         Spec("classify", "block:classify", "Settings of scp classify"),
+        Spec("payload", "block:payload", "Payload and external wrench on the platform"
+             " (scp track --dynamics)"),
     ),
     "start": (
         Spec("theta", "angles", "Actuator coordinates, one per chain (rad for rotary"
@@ -87,6 +91,8 @@ BLOCKS: dict[str, tuple[Spec, ...]] = {
         Spec("branch", "branch", "At a Type B point: stall, continue or switch, or a list with"
              " one choice per encounter, e.g. [switch, continue]", default="stall",
              values=("stall", "continue", "switch")),
+        Spec("dynamics", "boolean", "Also compute the motor torques (needs the mechanism's"
+             " dynamics block or a payload)", default=False),
     ),
     "run.b": (
         Spec("profile", "choice", "constant, or quintic start and stop ramps",
@@ -144,6 +150,7 @@ BLOCKS: dict[str, tuple[Spec, ...]] = {
         Spec("platform", "choice", "Platform", required=True, values=("point2", "planar_pose")),
         Spec("legs", "legs:planar_rotary_rod", "One leg per degree of freedom", required=True),
         Spec("params", "params", "Named numbers (unused by leg models)"),
+        _DYNAMICS,
     ),
     "mechanism.spatial_rotary_rod": (
         Spec("type", "choice", "Leg model", required=True, values=("spatial_rotary_rod",)),
@@ -153,6 +160,7 @@ BLOCKS: dict[str, tuple[Spec, ...]] = {
              values=("point3", "spatial_pose")),
         Spec("legs", "legs:spatial_rotary_rod", "One leg per degree of freedom", required=True),
         Spec("params", "params", "Named numbers (unused by leg models)"),
+        _DYNAMICS,
     ),
     "mechanism.prismatic": (
         Spec("type", "choice", "Leg model", required=True, values=("prismatic",)),
@@ -162,6 +170,7 @@ BLOCKS: dict[str, tuple[Spec, ...]] = {
              values=("point2", "point3", "planar_pose", "spatial_pose")),
         Spec("legs", "legs:prismatic", "One leg per degree of freedom", required=True),
         Spec("params", "params", "Named numbers (unused by leg models)"),
+        _DYNAMICS,
     ),
     "mechanism.equations": (
         Spec("type", "choice", "Constraints written out", required=True, values=("equations",)),
@@ -192,6 +201,48 @@ BLOCKS: dict[str, tuple[Spec, ...]] = {
         Spec("rod", "positive", "Rod length", "m", required=True),
         Spec("attach", "point", "Rod end on the platform, platform coordinates", "m",
              default=[0.0, 0.0, 0.0]),
+    ),
+    "dynamics": (
+        Spec("gravity", "numbers", "Gravity acceleration, one value per leg dimension"
+             " (default: none)", "m/s^2"),
+        Spec("platform", "block:body", "The platform body"),
+        Spec("actuators", "block:dynamics.actuators", "Arms and motors (prismatic: legs)"),
+        Spec("rods", "block:dynamics.rods", "Rods (prismatic: legs), split half and half"
+             " between their ends"),
+        Spec("source", "string", "Where the numbers come from"),
+    ),
+    "dynamics.actuators": (
+        Spec("inertia", "nonnegatives", f"Arm inertia about the motor axis, kg m^2 (prismatic:"
+             f" moving mass, kg); {_PER_CHAIN}", default=0.0),
+        Spec("mass", "nonnegatives", f"Arm mass (rotary arms only); {_PER_CHAIN}", "kg",
+             default=0.0),
+        Spec("centre", "nonnegatives", f"Arm centre's distance from the motor axis (rotary"
+             f" arms only); {_PER_CHAIN}", "m", default=0.0),
+        Spec("rotor", "nonnegatives", f"Rotor inertia; {_PER_CHAIN}", "kg m^2", default=0.0),
+        Spec("gear", "gain", f"Gear ratio, motor turns per arm turn (prismatic: rad/m);"
+             f" {_PER_CHAIN}", default=1.0),
+    ),
+    "dynamics.rods": (
+        Spec("mass", "nonnegatives", f"Rod mass; {_PER_CHAIN}", "kg", default=0.0),
+    ),
+    "body": (
+        Spec("mass", "nonnegative", "Mass", "kg", default=0.0),
+        Spec("centre", "numbers", "Centre of mass, platform coordinates", "m"),
+        Spec("inertia", "inertia", "Inertia about the centre: a number (planar, or isotropic),"
+             " three (diagonal) or a 3 x 3 list; none on a point platform", "kg m^2"),
+    ),
+    "payload": (
+        Spec("mass", "nonnegative", "Payload mass", "kg", default=0.0),
+        Spec("centre", "numbers", "Payload centre of mass, platform coordinates", "m"),
+        Spec("inertia", "inertia", "Payload inertia about its centre (as platform.inertia)",
+             "kg m^2"),
+        Spec("wrench", "block:wrench", "External wrench at the platform origin, world frame"),
+    ),
+    "wrench": (
+        Spec("s", "numbers", "Increasing s values of a table (absent: a constant wrench)"),
+        Spec("force", "load", "Force (N): one vector, or one per entry of s"),
+        Spec("moment", "load", "Moment about the origin (N m): planar a number, spatial three;"
+             " one per entry of s in a table; not on point platforms"),
     ),
     "leg.prismatic": (
         Spec("base", "point", f"Base joint ({_PLACE})", required=True),

@@ -23,6 +23,9 @@ ANGLE = {"anyOf": [{"type": "number"}, {"type": "string", "pattern": ANGLE_TEXT}
 POSITIVE = {"anyOf": [{"type": "number", "exclusiveMinimum": 0},
                       {"type": "string", "pattern": NUMBER_TEXT}]}  # fmt: skip
 NUMBERS = {"type": "array", "items": NUMBER, "minItems": 1}
+NONNEGATIVE = {
+    "anyOf": [{"type": "number", "minimum": 0}, {"type": "string", "pattern": NUMBER_TEXT}]
+}
 SIGN = {"enum": [1, -1, "+", "-", "+1", "-1"]}
 CYLINDRICAL = {
     "type": "object",
@@ -37,9 +40,7 @@ TYPES = {
     "string": {"type": "string"},
     "number": NUMBER,
     "positive": POSITIVE,
-    "nonnegative": {
-        "anyOf": [{"type": "number", "minimum": 0}, {"type": "string", "pattern": NUMBER_TEXT}]
-    },  # fmt: skip
+    "nonnegative": NONNEGATIVE,
     "nonzero": {"allOf": [NUMBER, {"not": {"const": 0}}]},
     "angle": ANGLE,
     "boolean": {"type": "boolean"},
@@ -59,6 +60,23 @@ TYPES = {
     "point": {"anyOf": [NUMBERS, CYLINDRICAL]},
     "lengths": {"anyOf": [POSITIVE, {"type": "array", "items": POSITIVE, "minItems": 1}]},
     "gain": {"anyOf": [POSITIVE, {"type": "array", "items": POSITIVE, "minItems": 1}]},
+    "nonnegatives": {
+        "anyOf": [NONNEGATIVE, {"type": "array", "items": NONNEGATIVE, "minItems": 1}]
+    },
+    "inertia": {
+        "anyOf": [
+            NUMBER,
+            NUMBERS,
+            {"type": "array", "items": NUMBERS, "minItems": 3, "maxItems": 3},
+        ]
+    },
+    "load": {
+        "anyOf": [
+            NUMBER,
+            NUMBERS,
+            {"type": "array", "items": {"anyOf": [NUMBER, NUMBERS]}, "minItems": 1},
+        ]
+    },
     "orientation_to": {"anyOf": [ANGLE, {"type": "array", "items": ANGLE, "minItems": 1}]},
     "names": NAMES,
     "expressions": {
