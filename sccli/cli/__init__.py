@@ -25,6 +25,7 @@ COMMANDS = {
     "mechanisms": "sccli.cli.catalog:mechanisms",
     "validate": "sccli.cli.schema:validate",
     "schema": "sccli.cli.schema:schema",
+    "sweep": "sccli.cli.sweep:sweep",
 }
 #: Settings shared by the app and its commands.
 SETTINGS = {

@@ -53,6 +53,12 @@ EXAMPLES = {
         "scp validate examples/*.yaml -q",
         "scp validate five_bar_paper hexa_paper",
     ],
+    "sweep": [
+        "scp sweep examples/sweep_five_bar_angles.yaml --locate -o atlas/",
+        "scp sweep family.yaml --fail-on S3,S4,failed -q",
+        "scp sweep family.yaml --scheduler tcp://10.0.0.5:8786 -f json",
+        "scp sweep family.yaml --dry-run --sweep-set vary.path.angle.num=19",
+    ],
     "check": [
         "scp check examples/ --fail-on S3,S4",
         "scp check cells/ --fail-on B --max-error 1e-9 --junit check.xml",
