@@ -6,6 +6,7 @@ from pathlib import Path
 from typing import Annotated
 
 import typer
+from rich.markup import escape
 
 from sccli.cli.common import (
     EXIT_COMPUTE,
@@ -15,6 +16,7 @@ from sccli.cli.common import (
     err,
     fail,
     out,
+    out_path,
     output_file,
     user_errors,
 )
@@ -27,9 +29,9 @@ MAX_FRAMES = 10_000
 
 def animate(
     scenario: ScenarioArg,
-    out_file: Annotated[Path, typer.Option("--out", "-o", help="The GIF to write.")] = Path(
-        "run.gif"
-    ),
+    out_file: Annotated[
+        Path, typer.Option("--out", "-o", parser=out_path, help="The GIF to write.")
+    ] = Path("run.gif"),
     fps: Annotated[float, typer.Option("--fps", min=1, max=60, help="Frames per second.")] = 15.0,
     duration: Annotated[
         float,
@@ -90,7 +92,7 @@ def animate(
             fail(EXIT_USAGE, f"--out: cannot write {out_file}: {e.strerror or e}")
     shown = sorted({label for label in anim.labels if label})
     out.print(
-        f"wrote {anim.path} ({anim.frames} frames at {fps:g} fps, {anim.size[0]} x "
+        f"wrote {escape(str(anim.path))} ({anim.frames} frames at {fps:g} fps, {anim.size[0]} x "
         f"{anim.size[1]} px; events shown: {', '.join(shown) or 'none'})",
         soft_wrap=True,
     )

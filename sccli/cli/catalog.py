@@ -23,7 +23,9 @@ def scenarios(
     """List the built-in scenarios, or print one as YAML."""
     with user_errors():
         if name:
-            text = scenario_file(name).read_text()
+            from sccli.spec.yamlio import read_text
+
+            text = read_text(scenario_file(name))
             if out.is_terminal:
                 out.print(Syntax(text, "yaml"))
             else:  # redirected: the file exactly, so that `> my.yaml` gives a usable copy

@@ -6,6 +6,7 @@ from pathlib import Path
 from typing import Annotated
 
 import typer
+from rich.markup import escape
 
 from sccli.cli.common import (
     EXIT_CHECK,
@@ -15,12 +16,15 @@ from sccli.cli.common import (
     ScenarioArg,
     SetOption,
     check_plot_format,
+    default_output_dir,
     echo_raw,
     err,
     fail,
     out,
+    out_path,
     output_dir,
     user_errors,
+    writing,
 )
 from sccli.spec import SpecError, load_scenario
 from sccli.spec.fields import Field
@@ -29,6 +33,8 @@ FORMATS = ("table", "json", "csv")
 #: Tokens accepted by --fail-on: kinds, relations, and their near- variants.
 FAIL_TOKENS = ("S1", "S2", "S3", "S4", "A", "B")
 _CLI = "command line"
+#: The files ``scp classify --out`` writes.
+CLASSIFY_FILES = ("events.csv", "classify.json")
 
 
 def classify(
@@ -65,6 +71,7 @@ def classify(
         typer.Option(
             "--out",
             metavar="DIR",
+            parser=out_path,
             help="Also write DIR/events.csv and DIR/classify.json (and, with --plot, the figures).",
         ),
     ] = None,
@@ -95,20 +102,23 @@ def classify(
         plot_format = check_plot_format(plot_format, plot)
         sc_ = load_scenario(scenario, sets or [])
         settings = Settings(**_settings(sc_, direction, tol, near_tol, max_arc))
-        folder = Path(out_dir) if out_dir is not None else Path("scp-out") / sc_.name
+        folder = Path(out_dir) if out_dir is not None else default_output_dir(sc_.name)
         if out_dir is not None or plot:
-            output_dir(folder)
+            output_dir(folder, files=CLASSIFY_FILES if out_dir is not None else ())
     result = run(sc_.mechanism, sc_.path, sc_.q0, settings)
     data = report.document(result, sc_.name, sc_.mechanism.name, sc_.path.describe())
-    if out_dir is not None:
-        write_set({folder / "events.csv": report.events_csv(result),
-                   folder / "classify.json": to_json(data)})  # fmt: skip
-    if plot:
-        from sccli.report.figures_classify import plot_classify
+    with writing(folder):
+        if out_dir is not None:
+            csv_name, json_name = CLASSIFY_FILES
+            write_set({folder / csv_name: report.events_csv(result),
+                       folder / json_name: to_json(data)})  # fmt: skip
+        if plot:
+            from sccli.report.figures_classify import plot_classify
 
-        figures = plot_classify(sc_.mechanism, sc_.path, result, folder, plot_format)
-        if fmt == "table" and not quiet:
-            out.print(f"wrote {', '.join(str(f.path) for f in figures.values())}", soft_wrap=True)
+            figures = plot_classify(sc_.mechanism, sc_.path, result, folder, plot_format)
+            if fmt == "table" and not quiet:
+                written = ", ".join(str(f.path) for f in figures.values())
+                out.print(f"wrote {escape(written)}", soft_wrap=True)
     summary = report.summary_line(result)
     if quiet:
         out.print(summary, soft_wrap=True)
@@ -117,7 +127,7 @@ def classify(
     elif fmt == "csv":
         out.file.write(report.events_csv(result))
     else:
-        title = f"{sc_.name}: singularities along the path ({sc_.mechanism.name})"
+        title = escape(f"{sc_.name}: singularities along the path ({sc_.mechanism.name})")
         out.print(f"{sc_.path.describe()}; {result.start_note}", soft_wrap=True)
         out.print(report.render_table(result, title, out.width))
         out.print(summary, soft_wrap=True)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import sys
 from contextlib import contextmanager
+from pathlib import Path
 from typing import Annotated
 
 import typer
@@ -73,14 +74,42 @@ def user_errors():
         fail(EXIT_USAGE, str(e))
 
 
-def output_dir(path, option: str = "--out"):
-    """The output folder of a command, checked before any computation (exit 2 if unusable)."""
+def out_path(text: str) -> Path:
+    """Parser of ``--out``: a path; ``''`` and ``'-'`` (standard output) are refused."""
+    if not text.strip():
+        raise typer.BadParameter("expected a folder or file name, got ''")
+    if text.strip() == "-":
+        raise typer.BadParameter(
+            "'-' (standard output) is not accepted: the outputs are files; name a folder"
+            " (use --format json for the summary on standard output)"
+        )
+    return Path(text)
+
+
+def default_output_dir(name: str) -> Path:
+    """``scp-out/<name>``, the scenario's name made one safe path component
+    (:func:`sccli.report.files.safe_name`): a scenario file never chooses where files go."""
+    from sccli.report.files import safe_name
+
+    return Path("scp-out") / safe_name(name)
+
+
+def _shown(path) -> str:
+    text = repr(str(path))
+    return text if len(text) <= 80 else text[:77] + "..."
+
+
+def output_dir(path, option: str = "--out", files: tuple[str, ...] = ()):
+    """The output folder of a command, checked before any computation (exit 2 if unusable);
+    ``files`` are the names it will hold (each must not be a folder)."""
     from sccli.report.files import check_output_dir
 
     try:
-        return check_output_dir(path)
+        return check_output_dir(path, files)
     except OSError as e:
-        raise SpecError(f"{option}: cannot write to {path}: {e.strerror or e}") from None
+        raise SpecError(f"{option}: cannot write to {_shown(path)}: {e.strerror or e}") from None
+    except ValueError as e:  # a NUL byte, a lone surrogate
+        raise SpecError(f"{option}: {_shown(path)} is not a usable path: {e}") from None
 
 
 def output_file(path, option: str = "--out"):
@@ -90,7 +119,18 @@ def output_file(path, option: str = "--out"):
     try:
         return check_output_file(path)
     except OSError as e:
-        raise SpecError(f"{option}: cannot write {path}: {e.strerror or e}") from None
+        raise SpecError(f"{option}: cannot write {_shown(path)}: {e.strerror or e}") from None
+    except ValueError as e:
+        raise SpecError(f"{option}: {_shown(path)} is not a usable path: {e}") from None
+
+
+@contextmanager
+def writing(folder):
+    """Turn a failed write (a full disk, a file replaced by a folder meanwhile) into exit 3."""
+    try:
+        yield
+    except OSError as e:
+        fail(EXIT_COMPUTE, f"cannot write to {_shown(folder)}: {e.strerror or e}")
 
 
 def echo_raw(text: str) -> None:

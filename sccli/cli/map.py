@@ -7,8 +7,9 @@ from pathlib import Path
 from typing import Annotated
 
 import typer
+from rich.markup import escape
 
-from sccli.cli.common import SetOption, out, output_file, user_errors
+from sccli.cli.common import SetOption, out, out_path, output_file, user_errors
 from sccli.spec import SpecError, build_mechanism, load_scenario
 from sccli.spec.fields import Field
 from sccli.spec.scenario import build_path, scenario_file
@@ -55,6 +56,7 @@ def map_command(
         typer.Option(
             "--out",
             "-o",
+            parser=out_path,
             help="Output image file (default map.png, or map.FORMAT with --format);"
             " missing folders are created.",
             show_default=False,
@@ -118,8 +120,8 @@ def map_command(
         wmap = workspace.workspace_map(mech, resolution=resolution, fixed=fixed)
         fig = plot_map(wmap, mech, out_file, path=path, events=marks, start=start, fmt=fmt or None)
     out.print(
-        f"wrote {fig.path} ({len(wmap.modes)} working-mode panels, grid {len(wmap.x)} x "
-        f"{len(wmap.y)}, cell {wmap.cell:.3g} m, {len(marks)} events marked)"
+        f"wrote {escape(str(fig.path))} ({len(wmap.modes)} working-mode panels, grid"
+        f" {len(wmap.x)} x {len(wmap.y)}, cell {wmap.cell:.3g} m, {len(marks)} events marked)"
     )
 
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 from typing import Annotated
 
 import typer
+from rich.markup import escape
 
 from sccli.cli.common import ScenarioArg, SetOption, echo_raw, out, user_errors
 from sccli.core.point import describe_point
@@ -40,4 +41,5 @@ def show(
         echo_raw(to_json(data))
         return
     caption = f"{sc_.path.describe()}; start: {sc_.start_note}"
-    out.print(render_point(report, f"{sc_.name}: {sc_.mechanism.name} at the start point", caption))
+    title = escape(f"{sc_.name}: {sc_.mechanism.name} at the start point")
+    out.print(render_point(report, title, escape(caption)))

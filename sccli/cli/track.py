@@ -8,6 +8,7 @@ from pathlib import Path
 from typing import Annotated
 
 import typer
+from rich.markup import escape
 
 from sccli.cli.common import (
     EXIT_CHECK,
@@ -17,12 +18,15 @@ from sccli.cli.common import (
     ScenarioArg,
     SetOption,
     check_plot_format,
+    default_output_dir,
     echo_raw,
     err,
     fail,
     out,
+    out_path,
     output_dir,
     user_errors,
+    writing,
 )
 from sccli.motion.integrate import INTEGRATORS
 from sccli.report.files import to_json
@@ -36,6 +40,8 @@ Rate = Annotated[float, typer.Option("--rate", help="Control rate in Hz (run.rat
 Integrator = Annotated[
     str, typer.Option("--integrator", help=f"One of: {', '.join(INTEGRATORS)} (run.integrator).")
 ]
+#: The files ``scp track`` writes into its folder.
+TRACK_FILES = ("trajectory.csv", "summary.json")
 Format = Annotated[str, typer.Option("--format", "-f", help="Output format: table or json.")]
 
 
@@ -89,7 +95,13 @@ def track(
     rate: Rate = None,
     integrator: Integrator = None,
     out_dir: Annotated[
-        Path, typer.Option("--out", help="Output folder [default: ./scp-out/<scenario>].")
+        Path,
+        typer.Option(
+            "--out",
+            parser=out_path,
+            help="Output folder [default: ./scp-out/<scenario name>, the name made one safe"
+            " folder name].",
+        ),
     ] = None,
     max_error: Annotated[
         float,
@@ -115,25 +127,23 @@ def track(
         sc_, run, (tol, near) = _load(
             scenario, sets, duration=duration, b=b, gain=gain, rate=rate, integrator=integrator
         )
-        folder = output_dir(out_dir or Path("scp-out") / sc_.name)
+        folder = output_dir(out_dir or default_output_dir(sc_.name), files=TRACK_FILES)
     progress = LazyProgress(f"tracking {sc_.name}")
     try:
         result = run_track(sc_.mechanism, sc_.path, sc_.q0, run, tol, near, progress)
     finally:
         progress.close()
     summary = track_summary(result, sc_, run)
-    try:
+    with writing(folder):
         paths = write_track(folder, result, summary)
         if plot:
             paths += [f.path for f in plot_track(sc_.mechanism, sc_.path, result, folder,
                                                  plot_format).values()]  # fmt: skip
-    except OSError as e:
-        fail(EXIT_COMPUTE, f"cannot write to {folder}: {e.strerror or e}")
     if fmt == "json":
         echo_raw(to_json(summary))
     else:
         out.print(track_tables(summary))
-        out.print(f"wrote {', '.join(map(str, paths))}")
+        out.print(f"wrote {escape(', '.join(map(str, paths)))}")
     if not result.success:
         fail(EXIT_COMPUTE, f"tracking {result.status}: {result.message}")
     if max_error is not None and result.max_eta_after_transient > max_error:

@@ -39,20 +39,49 @@ def write_set(files: dict) -> None:
         raise
 
 
-def check_output_dir(path: Path) -> Path:
-    """Make sure ``path`` is, or can become, a writable folder; raises OSError otherwise."""
+def check_output_dir(path: Path, files: tuple[str, ...] = ()) -> Path:
+    """Make sure ``path`` is, or can become, a writable folder in which ``files`` can be
+    written (none of them is a folder); raises OSError otherwise, or ValueError for a name
+    the file system cannot hold (a NUL byte, a lone surrogate)."""
     path = Path(path)
+    os.fsencode(path)  # UnicodeEncodeError (a ValueError) before any file system call
+    if "\0" in str(path):
+        raise ValueError("the path holds a NUL byte")
     if path.exists() and not path.is_dir():
         raise FileExistsError(f"{path} exists and is not a folder")
     path.mkdir(parents=True, exist_ok=True)
     if not os.access(path, os.W_OK):
         raise PermissionError(f"{path} is not writable")
+    for name in files:
+        if (path / name).is_dir():
+            raise IsADirectoryError(f"{path / name} is a folder, where the file {name} goes")
     return path
+
+
+#: Longest folder name :func:`safe_name` returns.
+MAX_NAME = 64
+
+
+def safe_name(name: str, fallback: str = "scenario") -> str:
+    """``name`` as one safe path component (the default output folder of a scenario).
+
+    Letters, digits, ``.``, ``_`` and ``-`` (ASCII) are kept and every other character
+    becomes ``_``; leading dots and dashes are dropped (so ``..`` or ``-x`` cannot mean a
+    parent folder or an option), the result is cut to :data:`MAX_NAME` characters, and an
+    empty result is ``fallback``. ``"../x"`` gives ``"_x"``, ``"/tmp/x"`` gives
+    ``"_tmp_x"``: a scenario file never chooses where files go.
+    """
+    kept = "".join(c if c.isascii() and (c.isalnum() or c in "._-") else "_" for c in name)
+    kept = kept.lstrip(".-")[:MAX_NAME]
+    return kept if kept.strip("_") else fallback
 
 
 def check_output_file(path: Path) -> Path:
     """Make sure ``path`` can be written as a file (its folder is created if needed)."""
     path = Path(path)
+    os.fsencode(path)
+    if "\0" in str(path):
+        raise ValueError("the path holds a NUL byte")
     if path.is_dir():
         raise IsADirectoryError(f"{path} is a folder, not a file")
     check_output_dir(path.parent)

@@ -85,7 +85,7 @@ def write_track(out: Path, result, summary: dict) -> list[Path]:
 def track_tables(summary: dict):
     """Rich renderable: the run's figures and the singular points passed."""
     eta = summary["eta"]
-    head = Table(title=f"{summary['scenario']}: SC tracking", title_justify="left",
+    head = Table(title=f"{escape(summary['scenario'])}: SC tracking", title_justify="left",
                  caption=escape(summary["path"]))  # fmt: skip
     head.add_column("quantity")
     head.add_column("value", justify="right", overflow="fold")
@@ -153,7 +153,7 @@ def compare_table(data: dict) -> Table:
         f" below {lim['damping_region']:g}"
     )
     first = data["first_singular_s"]
-    table = Table(title=f"{data['scenario']}: SC against resolved rate and DLS",
+    table = Table(title=f"{escape(data['scenario'])}: SC against resolved rate and DLS",
                   title_justify="left", caption=escape(caption))  # fmt: skip
     table.add_column("method", no_wrap=True)
     for col in ("max |thetadot|", "max |eta|", "after transient"):

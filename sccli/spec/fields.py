@@ -111,6 +111,8 @@ class Field:
             x = float(v)
         except ValueError:
             raise self.error(f"expected a number, got {_show(v)}") from None
+        except OverflowError:  # an integer beyond the float range
+            raise self.error(f"expected a finite number, got {_show(v)}") from None
         if not math.isfinite(x):
             raise self.error(f"expected a finite number, got {_show(v)}")
         return x
@@ -148,8 +150,18 @@ class Field:
         return v
 
     def string(self) -> str:
+        """A string of printable text (line breaks and tabs allowed): no control characters
+        (a terminal would obey them), no lone surrogates (not encodable as UTF-8)."""
         if not isinstance(self.value, str):
             raise self.error(f"expected a string, got {_show(self.value)}")
+        for i, ch in enumerate(self.value):
+            if ch in "\t\n" or ch.isprintable() or (ch == " "):
+                continue
+            if "\ud800" <= ch <= "\udfff":
+                problem = "a lone surrogate (not encodable as UTF-8)"
+            else:
+                problem = "a control character"
+            raise self.error(f"expected printable text; character {i + 1} is {problem}: {ch!r}")
         return self.value
 
     def choice(self, options) -> str:
@@ -190,5 +202,8 @@ class Field:
 
 
 def _show(value: Any) -> str:
-    text = repr(value)
+    try:
+        text = repr(value)
+    except (ValueError, RecursionError):  # an integer of over 4300 digits, a deep list
+        text = f"a {type(value).__name__} too large to show"
     return text if len(text) <= 60 else text[:57] + "..."

@@ -9,10 +9,12 @@ that entry inline, so library mechanisms can be varied too.
 from __future__ import annotations
 
 import copy
-
-import yaml
+import re
 
 from sccli.spec.fields import SpecError
+from sccli.spec.yamlio import MAX_DEPTH, YamlLimitError, parse_yaml
+
+_INDEX = re.compile(r"^-?[0-9]{1,9}$")
 
 
 def parse_assignment(text: str) -> tuple[list[str], object]:
@@ -20,12 +22,22 @@ def parse_assignment(text: str) -> tuple[list[str], object]:
     key, sep, raw = text.partition("=")
     keys = [k.strip() for k in key.split(".")]
     if not sep or not all(keys):
-        raise SpecError(f"--set {text!r}: expected key=value, e.g. path.angle=120deg")
+        raise SpecError(f"--set {_short(text)}: expected key=value, e.g. path.angle=120deg")
+    if len(keys) > MAX_DEPTH:
+        raise SpecError(f"--set {_short(text)}: a key of more than {MAX_DEPTH} parts")
     try:
-        value = yaml.safe_load(raw) if raw.strip() else None
-    except yaml.YAMLError:
+        value = parse_yaml(raw, "value") if raw.strip() else None
+    except YamlLimitError as e:
+        raise SpecError(f"--set {_short(text)}: {e}") from None
+    except SpecError:  # not YAML: the text itself
         value = raw
     return keys, value
+
+
+def _short(text: str) -> str:
+    """``text`` quoted for a message, cut to 80 characters."""
+    shown = repr(text)
+    return shown if len(shown) <= 80 else shown[:77] + "..."
 
 
 def apply_overrides(document: dict, assignments: list[str], expand=None) -> dict:
@@ -49,11 +61,11 @@ def _assign(doc, keys: list[str], value, text: str) -> None:
         last = depth == len(keys) - 1
         where = ".".join(keys[: depth + 1])
         if isinstance(node, list):
-            if not key.lstrip("-").isdigit() or not -len(node) <= int(key) < len(node):
-                raise SpecError(f"--set {text!r}: {where}: no list element {key!r}")
+            if not _INDEX.match(key) or not -len(node) <= int(key) < len(node):
+                raise SpecError(f"--set {_short(text)}: {where}: no list element {key!r}")
             key = int(key)
         elif not isinstance(node, dict):
-            raise SpecError(f"--set {text!r}: {where}: cannot set a field inside a value")
+            raise SpecError(f"--set {_short(text)}: {where}: cannot set a field inside a value")
         if last:
             node[key] = value
         else:

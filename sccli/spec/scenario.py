@@ -77,19 +77,42 @@ def known_scenarios() -> list[str]:
 
 
 def scenario_file(name_or_path: str) -> Path:
-    """A YAML file path as given, or the file of a built-in scenario of that name."""
+    """A YAML file path as given, or the file of a built-in scenario of that name.
+
+    Refused (SpecError naming the argument): a folder, a pattern (``*`` is not expanded),
+    a name the file system cannot hold, a built-in name that does not exist."""
+    shown = _argument(name_or_path)
+    if not name_or_path.strip():
+        raise SpecError("SCENARIO: expected a scenario file or a built-in name, got ''")
     path = Path(name_or_path)
-    if path.suffix in (".yaml", ".yml") or path.exists():
-        if not path.is_file():
-            raise SpecError(f"{name_or_path}: no such scenario file")
-        return path
     builtin = SCENARIO_DIR / f"{name_or_path}.yaml"
-    if not builtin.is_file():
+    try:
+        as_file = path.suffix in (".yaml", ".yml") or path.exists()
+        kind = "folder" if path.is_dir() else "file" if path.is_file() else None
+        found = builtin.is_file() and builtin.parent == SCENARIO_DIR
+    except (OSError, ValueError) as e:  # a name too long, a NUL byte, a lone surrogate
+        reason = getattr(e, "strerror", None) or str(e)
+        raise SpecError(f"SCENARIO {shown}: not a usable file name ({reason})") from None
+    if as_file:
+        if kind == "folder":
+            raise SpecError(f"SCENARIO {shown}: is a folder, not a scenario file")
+        if kind is None:
+            pattern = any(c in name_or_path for c in "*?[")
+            hint = " (a pattern is not expanded here: name one file)" if pattern else ""
+            raise SpecError(f"SCENARIO {shown}: no such scenario file{hint}")
+        return path
+    if not found:
         raise SpecError(
-            f"unknown scenario {name_or_path!r}: not a file and not built in;"
+            f"SCENARIO {shown}: unknown scenario: not a file and not built in;"
             f" built-in scenarios: {', '.join(known_scenarios())}"
         )
     return builtin
+
+
+def _argument(text: str) -> str:
+    """A command-line argument quoted for a message (cut to 60 characters, escapes shown)."""
+    shown = repr(text)
+    return shown if len(shown) <= 60 else shown[:57] + "..."
 
 
 def load_scenario(name_or_path: str, overrides: list[str] = ()) -> Scenario:

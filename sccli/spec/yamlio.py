@@ -1,4 +1,11 @@
-"""Reading YAML safely, with syntax errors reported as ``file:line: message``."""
+"""Reading YAML safely, with syntax errors reported as ``file:line: message``.
+
+A scenario file may come from anyone, so before a document is built its event stream
+(PyYAML's parser is iterative: no recursion) is checked against two budgets: nesting at
+most :data:`MAX_DEPTH` levels (the loader itself recurses once per level) and at most
+:data:`MAX_VALUES` values once aliases are expanded (a "billion laughs" document is a few
+lines that expand to 10^9 values). Files over :data:`MAX_BYTES` are not read.
+"""
 
 from __future__ import annotations
 
@@ -8,6 +15,17 @@ import yaml
 
 from sccli.spec.fields import SpecError
 
+#: Deepest nesting of lists and mappings accepted (a scenario needs about 6).
+MAX_DEPTH = 100
+#: Most values (scalars, lists, mappings) a document may hold with its aliases expanded.
+MAX_VALUES = 100_000
+#: Largest file read (a scenario is a few kilobytes).
+MAX_BYTES = 10_000_000
+
+
+class YamlLimitError(SpecError):
+    """A document over the nesting or size budget (refused before it is built)."""
+
 
 class _UniqueKeyLoader(yaml.SafeLoader):
     """The safe loader, refusing a key given twice in one mapping (YAML keeps the last)."""
@@ -16,17 +34,68 @@ class _UniqueKeyLoader(yaml.SafeLoader):
         seen = set()
         for key_node, _ in node.value:
             key = self.construct_object(key_node, deep=deep)
-            if key in seen:
+            try:
+                repeated = key in seen
+                seen.add(key)
+            except TypeError:  # an unhashable key (a list or mapping)
+                raise yaml.constructor.ConstructorError(
+                    None, None, "a key must be a plain value, not a list or mapping",
+                    key_node.start_mark,
+                ) from None  # fmt: skip
+            if repeated:
                 raise yaml.constructor.ConstructorError(
                     None, None, f"duplicate key {key!r}", key_node.start_mark
                 )
-            seen.add(key)
         return super().construct_mapping(node, deep=deep)
+
+
+def _where(source: str, event) -> str:
+    mark = event.start_mark
+    return f"{source}:{mark.line + 1}:{mark.column + 1}" if mark else source
+
+
+def check_budget(text: str, source: str) -> None:
+    """Refuse (:class:`YamlLimitError`) a document nested deeper than :data:`MAX_DEPTH` or
+    holding more than :data:`MAX_VALUES` values with its aliases expanded."""
+    opened: list[list] = []  # per open list/mapping: [expanded size so far, anchor]
+    anchors: dict[str, int] = {}
+    total = 0
+    for event in yaml.parse(text, Loader=_UniqueKeyLoader):
+        if isinstance(event, yaml.CollectionStartEvent):
+            if len(opened) >= MAX_DEPTH:
+                raise YamlLimitError(
+                    f"{_where(source, event)}: lists or mappings nested deeper than"
+                    f" {MAX_DEPTH} levels"
+                )
+            opened.append([1, event.anchor])
+            continue
+        if isinstance(event, yaml.CollectionEndEvent):
+            size, anchor = opened.pop()
+        elif isinstance(event, yaml.ScalarEvent):
+            size, anchor = 1, event.anchor
+        elif isinstance(event, yaml.AliasEvent):
+            size, anchor = anchors.get(event.anchor, 1), None
+        else:
+            continue
+        if anchor:
+            anchors[anchor] = size
+        if opened:
+            opened[-1][0] += size
+            grown = opened[-1][0]
+        else:
+            total += size
+            grown = total
+        if grown > MAX_VALUES:
+            raise YamlLimitError(
+                f"{_where(source, event)}: the document expands to more than {MAX_VALUES}"
+                " values (aliases repeating aliases?)"
+            )
 
 
 def parse_yaml(text: str, source: str):
     """Parse YAML text with the safe loader; errors become SpecError with file:line."""
     try:
+        check_budget(text, source)
         return yaml.load(text, Loader=_UniqueKeyLoader)  # noqa: S506 (a SafeLoader subclass)
     except yaml.MarkedYAMLError as e:
         mark = e.problem_mark or e.context_mark
@@ -34,13 +103,26 @@ def parse_yaml(text: str, source: str):
         raise SpecError(f"{where}: YAML syntax error: {e.problem or e.context}") from None
     except yaml.YAMLError as e:
         raise SpecError(f"{source}: YAML error: {e}") from None
+    except (ValueError, OverflowError) as e:  # e.g. an integer of more than 4300 digits
+        if isinstance(e, SpecError):
+            raise
+        raise SpecError(f"{source}: YAML value error: {str(e)[:200]}") from None
+    except RecursionError:
+        raise YamlLimitError(f"{source}: YAML nested too deeply") from None
 
 
-def read_yaml(path: Path):
+def read_text(path: Path) -> str:
+    """The UTF-8 text of a file, or a SpecError naming it."""
+    path = Path(path)
     try:
-        text = Path(path).read_text(encoding="utf-8")
+        if path.stat().st_size > MAX_BYTES:
+            raise SpecError(f"{path}: larger than {MAX_BYTES // 1_000_000} MB; not a scenario")
+        return path.read_text(encoding="utf-8")
     except OSError as e:
         raise SpecError(f"{path}: cannot read: {e.strerror or e}") from None
     except UnicodeDecodeError:
         raise SpecError(f"{path}: not a UTF-8 text file") from None
-    return parse_yaml(text, str(path))
+
+
+def read_yaml(path: Path):
+    return parse_yaml(read_text(path), str(path))
