@@ -74,8 +74,10 @@ def user_errors():
         fail(EXIT_USAGE, str(e))
 
 
-def out_path(text: str) -> Path:
+def out_path(text) -> Path:
     """Parser of ``--out``: a path; ``''`` and ``'-'`` (standard output) are refused."""
+    if isinstance(text, Path):  # a default
+        return text
     if not text.strip():
         raise typer.BadParameter("expected a folder or file name, got ''")
     if text.strip() == "-":

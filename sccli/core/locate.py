@@ -107,9 +107,14 @@ def root(param: Param, value: Callable, xtol: float = XTOL) -> float:
     from scipy.optimize import brentq
 
     fa, fb = value(param.at(param.lo)), value(param.at(param.hi))
+    if not np.isfinite(fa * fb):  # an end beyond the float range: keep the other end
+        return param.hi if np.isfinite(fb) else param.lo
     if fa == 0 or fb == 0 or fa * fb > 0:
         return param.lo if abs(fa) <= abs(fb) else param.hi
-    return float(brentq(lambda tau: value(param.at(tau)), param.lo, param.hi, xtol=xtol))
+    try:
+        return float(brentq(lambda tau: value(param.at(tau)), param.lo, param.hi, xtol=xtol))
+    except ValueError:  # a non-finite value inside the bracket: the end nearer zero
+        return param.lo if abs(fa) <= abs(fb) else param.hi
 
 
 def minimum(param: Param, name: str, start: tuple, xtol: float = XTOL) -> float:

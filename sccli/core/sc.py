@@ -195,16 +195,29 @@ def measures(lin: Linearization) -> Measures:
         aug = np.concatenate([js_hat[..., None], jt_hat[..., :, None] * np.eye(lin.n)], axis=-1)
     else:
         jt_hat = lin.d_theta / row[..., :, None] / lin.actuator_scale
-        _, sv, vt = np.linalg.svd(jt_hat)
+        sv, vt = _svd(jt_hat)
         theta, null = sv[..., ::-1], np.swapaxes(vt, -1, -2)[..., ::-1]
         aug = np.concatenate([js_hat[..., None], jt_hat], axis=-1)
     # Rows divided by sqrt(1 + |jt_hat row|^2) >= their norm (|js_hat| <= 1): sigma <= 1, and a
     # row that vanishes (S3: j_s,i = 0 and d_ii = 0) keeps vanishing, so sigma_min -> 0 there.
     jt_rows = np.abs(jt_hat) if lin.diagonal else np.linalg.norm(jt_hat, axis=-1)
     aug = aug / np.sqrt(1.0 + jt_rows**2)[..., None]
-    sigma_min = np.linalg.svd(aug, compute_uv=False)[..., -1]
+    sigma_min = _svd(aug)[0][..., -1]
     s_chain = np.abs(js_hat)
     return Measures(theta, null, s_chain, s_chain.max(axis=-1), sigma_min)
+
+
+def _svd(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Singular values (descending) and ``V^T`` of a stack of matrices; NaN for a matrix
+    with a non-finite entry (the mechanism evaluated beyond the float range)."""
+    finite = np.isfinite(a).all(axis=(-2, -1))
+    if finite.all():
+        return np.linalg.svd(a)[1:]
+    sv = np.full(a.shape[:-2] + (min(a.shape[-2:]),), np.nan)
+    vt = np.full(a.shape[:-2] + (a.shape[-1], a.shape[-1]), np.nan)
+    if finite.any():
+        sv[finite], vt[finite] = np.linalg.svd(a[finite])[1:]
+    return sv, vt
 
 
 @dataclass(frozen=True)

@@ -129,6 +129,9 @@ def adaptive(f, q0, duration, rate, stop=None, progress=None, rtol=1e-10, atol=1
             " exploding (a very large b or gain?); try rk4 or smaller values"
         )
         return Integration(np.zeros(1), np.asarray(q0, float)[None], "failed", message)
+    if len(sol.t) < 2:  # no step taken
+        message = f"integration failed at t = 0 s: solve_ivp: {sol.message}"
+        return Integration(np.zeros(1), np.asarray(q0, float)[None], "failed", message)
     t = h * np.arange(n_steps + 1)
     t = t[t <= sol.t[-1] + 1e-12]
     q = sol.sol(t).T
@@ -136,12 +139,17 @@ def adaptive(f, q0, duration, rate, stop=None, progress=None, rtol=1e-10, atol=1
     message = "completed" if sol.status == 0 else f"solve_ivp: {sol.message}"
     good = np.all(np.isfinite(q), axis=1)
     if not good.all():
-        cut = int(np.argmin(good))
-        t, q = t[:cut], q[:cut]
+        cut = max(int(np.argmin(good)), 1)  # the start is always kept
+        t, q = t[:cut], np.vstack([np.asarray(q0, float)[None], q[1:cut]])
         status, message = "failed", f"integration failed near t = {t[-1]:.6g} s: non-finite state"
     if stop is not None:
         for k in range(len(t)):
-            reason = stop(float(t[k]), q[k].tolist(), f(float(t[k]), q[k].tolist()))
+            try:
+                reason = stop(float(t[k]), q[k].tolist(), f(float(t[k]), q[k].tolist()))
+            except NUMERIC_ERRORS as e:
+                t, q = t[: k + 1], q[: k + 1]
+                status, message = "failed", f"integration failed at t = {t[-1]:.6g} s: {e}"
+                break
             if reason:
                 t, q = t[:k + 1], q[:k + 1]  # fmt: skip
                 status, message = "stopped", reason

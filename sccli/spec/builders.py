@@ -32,6 +32,7 @@ from sccli.mechanisms import (
     SpatialRotaryRod,
 )
 from sccli.spec.fields import Field
+from sccli.spec.path_specs import unit
 
 PLATFORMS = {
     "point2": PointPlatform(2),
@@ -49,19 +50,12 @@ def point(f: Field, dim: int) -> np.ndarray:
     """A point or direction: ``dim`` numbers, or ``{r, angle, z}`` (cylindrical)."""
     if isinstance(f.value, dict):
         f.mapping(("r", "angle", "z") if dim == 3 else ("r", "angle"))
-        r, a = f["r"].number(), f["angle"].angle()
+        r, a = f["r"].coordinate(), f["angle"].angle()
         xy = [r * np.cos(a), r * np.sin(a)]
-        return np.array(xy + ([f.get("z", 0.0).number()] if dim == 3 else []))
+        return np.array(xy + ([f.get("z", 0.0).coordinate()] if dim == 3 else []))
     if not isinstance(f.value, list):
         raise f.error(f"expected a list of {dim} numbers or a mapping {{r, angle}}")
-    return f.vector(dim)
-
-
-def _unit(f: Field, v: np.ndarray, what: str) -> np.ndarray:
-    norm = np.linalg.norm(v)
-    if norm < 1e-12:
-        raise f.error(f"{what} must not be the zero vector")
-    return v / norm
+    return f.vector(dim, kind="coordinate")
 
 
 def _legs(f: Field, platform, fields: tuple[str, ...]) -> list[Field]:
@@ -105,8 +99,8 @@ def build_planar_rotary_rod(f: Field, name: str) -> Mechanism:
     kind, dim, legs = _setup(f, name, ("point2", "planar_pose"), ("base", "arm", "rod", "attach"))
     model = PlanarRotaryRod(
         base=np.array([point(leg["base"], 2) for leg in legs]),
-        arm=np.array([leg["arm"].positive() for leg in legs]),
-        rod=np.array([leg["rod"].positive() for leg in legs]),
+        arm=np.array([leg["arm"].length() for leg in legs]),
+        rod=np.array([leg["rod"].length() for leg in legs]),
     )
     return _mechanism(f, name, kind, model, legs, dim)
 
@@ -118,7 +112,7 @@ def build_spatial_rotary_rod(f: Field, name: str) -> Mechanism:
     base, axis, zero = [], [], []
     for leg in legs:
         b = point(leg["base"], 3)
-        u = _unit(leg["axis"], point(leg["axis"], 3), "the actuator axis")
+        u = unit(leg["axis"], point(leg["axis"], 3), "the actuator axis")
         e0 = point(leg["zero"], 3) if leg.has("zero") else b
         where = leg["zero"] if leg.has("zero") else leg
         e0 = e0 - (e0 @ u) * u
@@ -134,8 +128,8 @@ def build_spatial_rotary_rod(f: Field, name: str) -> Mechanism:
         base=np.array(base),
         axis=np.array(axis),
         zero=np.array(zero),
-        arm=np.array([leg["arm"].positive() for leg in legs]),
-        rod=np.array([leg["rod"].positive() for leg in legs]),
+        arm=np.array([leg["arm"].length() for leg in legs]),
+        rod=np.array([leg["rod"].length() for leg in legs]),
     )
     return _mechanism(f, name, kind, model, legs, dim)
 

@@ -29,7 +29,7 @@ from sccli.mechanisms.equations import (
     OutputCoordinates,
     compile_equations,
 )
-from sccli.spec.expressions import RESERVED, ExpressionError, parse, to_sympy
+from sccli.spec.expressions import RESERVED, ExpressionError, evaluate, parse, to_sympy
 from sccli.spec.fields import Field
 
 _FIELDS = (
@@ -102,8 +102,13 @@ def _compile(trees, outputs, actuators, items):
         compiled = compile_equations(p, t, exprs)  # first: bounds the size of what follows
     except DerivativeTooLarge as e:
         raise items[e.index].error(str(e)) from None
-    probes = _probe_points(p + t)
+    points = _probe_points(p + t)
+    names = outputs + actuators
+    # Exact (40-digit) probes only where every intermediate value of the constraint fits in
+    # float64: an argument beyond it (exp(exp(exp(exp(x))))) makes exact evaluation unbounded.
+    usable = [[pt for pt in points if _finite(tree, names, pt)] for tree in trees]
     for i, (item, e) in enumerate(zip(items, exprs, strict=True)):
+        probes = usable[i]
         for kind, coords in (("actuator", t), ("output", p)):
             if all(_identically_zero(sympy.diff(e, c), probes) for c in coords):
                 raise item.error(
@@ -112,6 +117,7 @@ def _compile(trees, outputs, actuators, items):
                 )
     for j in range(len(exprs)):
         for i in range(j):
+            probes = [pt for pt in usable[j] if pt in usable[i]]
             factor = _constant_ratio(exprs[j], exprs[i], probes)
             if factor is not None:
                 same = "is identical to" if factor == 1 else f"equals {factor:.6g} times"
@@ -121,6 +127,11 @@ def _compile(trees, outputs, actuators, items):
                     " singular everywhere)"
                 )
     return compiled
+
+
+def _finite(tree, names, point) -> bool:
+    """Every intermediate value of ``tree`` at the probe ``point`` is finite in float64."""
+    return evaluate(tree, dict(zip(names, point.values(), strict=True))) is not None
 
 
 def _probe_points(symbols, count=3):
@@ -147,9 +158,14 @@ def _value(e, point):
 
 
 def _identically_zero(d, probes) -> bool:
-    """``d`` is 0 for all arguments: quick numeric probes, then ``sympy.simplify`` decides."""
+    """``d`` is 0 for all arguments: quick numeric probes, then ``sympy.simplify`` decides.
+
+    Without a usable probe (the constraint leaves the float64 range at every one) only an
+    exact structural zero counts: simplifying such expressions has no time bound."""
     if d == 0:
         return True
+    if not probes:
+        return False
     values = [_value(d, point) for point in probes]
     if any(v is not None and abs(v) > 1e-20 for v in values):
         return False
@@ -162,6 +178,8 @@ def _constant_ratio(a, b, probes):
     Quick refusal first: ``a = k b`` needs ``grad a = k grad b`` too, so ``(a, grad a)`` and
     ``(b, grad b)`` must be proportional at every probe point (to 1e-15 relative).
     """
+    if not probes:  # see _identically_zero
+        return None
     symbols = sorted(a.free_symbols | b.free_symbols, key=str)
     for point in probes:
         va = [_value(e, point) for e in [a] + [a.diff(s) for s in symbols]]

@@ -185,6 +185,37 @@ def to_sympy(expr: Expr, symbols: dict):
     return build(expr)
 
 
+def evaluate(expr: Expr, values: dict) -> float | None:
+    """The value of a checked tree in float64 at ``values`` (name -> float), or None when
+    any intermediate value is not a finite real number (overflow, outside a domain)."""
+    try:
+        x = _evaluate(expr, values)
+    except (ArithmeticError, ValueError, TypeError):
+        return None
+    return x if math.isfinite(x) else None
+
+
+def _evaluate(e: Expr, values: dict) -> float:
+    if e.kind == "num":
+        return e.value
+    if e.kind == "var":
+        return float(values[e.name])
+    args = [_evaluate(t, values) for _, t in e.terms]
+    if e.kind == "sum":
+        x = math.fsum(s * a for (s, _), a in zip(e.terms, args, strict=True))
+    elif e.kind == "prod":
+        x = 1.0
+        for (s, _), a in zip(e.terms, args, strict=True):
+            x = x * a if s > 0 else x / a
+    elif e.kind == "pow":
+        x = math.pow(args[0], e.value)
+    else:
+        x = float(_MATH[e.name](*args))
+    if not math.isfinite(x):
+        raise OverflowError
+    return x
+
+
 class _Checker:
     """One whitelist walk: every node is either turned into an :class:`Expr` or refused."""
 

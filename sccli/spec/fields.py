@@ -16,6 +16,12 @@ import numpy as np
 
 #: Largest accepted angle magnitude (rad): beyond it cos/sin lose their meaning in float64.
 MAX_ANGLE = 1e6
+#: Largest coordinate or length accepted (m): products of a dozen such numbers (the
+#: cofactors of a 6-chain Jacobian) stay far inside the float64 range.
+MAX_COORDINATE = 1e6
+#: Smallest leg length accepted (m): the solvers' absolute tolerances (1e-9 and below)
+#: must stay small against the mechanism.
+MIN_LENGTH = 1e-6
 
 
 class SpecError(ValueError):
@@ -115,6 +121,26 @@ class Field:
             raise self.error(f"expected a finite number, got {_show(v)}") from None
         if not math.isfinite(x):
             raise self.error(f"expected a finite number, got {_show(v)}")
+        return x
+
+    def coordinate(self) -> float:
+        """A coordinate of a point (m): a number of magnitude at most :data:`MAX_COORDINATE`."""
+        x = self.number()
+        if abs(x) > MAX_COORDINATE:
+            raise self.error(
+                f"expected a coordinate of magnitude at most {MAX_COORDINATE:g} m,"
+                f" got {_show(self.value)}"
+            )
+        return x
+
+    def length(self) -> float:
+        """A leg length (m) between :data:`MIN_LENGTH` and :data:`MAX_COORDINATE`."""
+        x = self.positive()
+        if not MIN_LENGTH <= x <= MAX_COORDINATE:
+            raise self.error(
+                f"expected a length between {MIN_LENGTH:g} and {MAX_COORDINATE:g} m,"
+                f" got {_show(self.value)}"
+            )
         return x
 
     def positive(self) -> float:

@@ -22,7 +22,7 @@ from __future__ import annotations
 import numpy as np
 
 from sccli.core import paths, rotations
-from sccli.spec.fields import Field
+from sccli.spec.fields import MAX_ANGLE, Field
 
 _ORIENT = ("to", "at", "interpolate", "axis", "rate")
 
@@ -34,7 +34,7 @@ def build_line(f: Field, mechanism):
 
         return point_line(f, mechanism)
     f.mapping(("type", "start", "angle", "direction", "orientation", "s_range"))
-    start = f["start"].vector(platform.pose_size)
+    start = pose(f["start"], platform)
     k = platform.position_size
     if f.has("angle") == f.has("direction"):
         raise f.error("give exactly one of 'angle' (planar) or 'direction'")
@@ -44,7 +44,7 @@ def build_line(f: Field, mechanism):
         a = f["angle"].angle()
         direction = np.array([np.cos(a), np.sin(a)])
     else:
-        direction = _unit(f["direction"], f["direction"].vector(k), "direction")
+        direction = unit(f["direction"], f["direction"].vector(k), "direction")
     orientation = _orientation(f, platform, start[k:])
     return paths.pose_line(start[:k], direction, orientation, _s_range(f))
 
@@ -53,11 +53,11 @@ def build_arc(f: Field, mechanism):
     platform = mechanism.platform
     k = platform.position_size
     f.mapping(("type", "center", "start", "axis", "orientation", "s_range"))
-    center = f["center"].vector(k)
-    start = f["start"].vector(platform.pose_size)
+    center = f["center"].vector(k, kind="coordinate")
+    start = pose(f["start"], platform)
     axis = None
     if k == 3:
-        axis = _unit(
+        axis = unit(
             f.get("axis", [0.0, 0.0, 1.0]), f.get("axis", [0.0, 0.0, 1.0]).vector(3), "axis"
         )
     elif f.has("axis"):
@@ -70,14 +70,14 @@ def build_arc(f: Field, mechanism):
 
 def build_spline(f: Field, mechanism):
     platform = mechanism.platform
-    k, size = platform.position_size, platform.pose_size
+    k = platform.position_size
     f.mapping(("type", "waypoints", "s_range"))
     points = f["waypoints"].items()
     if len(points) < 3:
         raise f["waypoints"].error(
             f"a spline needs at least 3 waypoints, got {len(points)}; for two use a line"
         )
-    poses = np.array([p.vector(size) for p in points])
+    poses = np.array([pose(p, platform) for p in points])
     steps = np.linalg.norm(np.diff(poses[:, :k], axis=0), axis=1)
     if platform.orientation_size == 1:
         steps = np.hypot(steps, platform.length * np.diff(poses[:, k]))
@@ -90,6 +90,11 @@ def build_spline(f: Field, mechanism):
         if step <= 1e-9 * scale:
             raise points[i + 1].error(f"waypoint {i + 2} repeats waypoint {i + 1}")
     knots = np.concatenate([[0.0], np.cumsum(steps)])
+    for i in np.flatnonzero(np.diff(knots) <= 0):  # a step lost against a long chord
+        raise points[i + 1].error(
+            f"waypoint {i + 2} is too close to waypoint {i + 1} for the spline's length"
+            f" ({knots[-1]:.3g}): the chord lengths cannot tell them apart"
+        )
     rng = _s_range(f) if f.has("s_range") else None
     return paths.spline(knots, poses[:, :k], poses[:, k:], rng)
 
@@ -105,29 +110,53 @@ def _orientation(f: Field, platform, start: np.ndarray):
         raise o.error("give exactly one of 'to' (with 'at') or 'rate' (with 'axis')")
     planar = platform.orientation_size == 1
     if o.has("rate"):
-        rate = o["rate"].number()
+        rate = o["rate"].angle()  # rad per unit s
         if planar:
             if o.has("axis"):
                 raise o["axis"].error("a planar pose turns about the z axis; omit 'axis'")
             return paths.AxisTurn(start, np.array([rate]))
-        axis = _unit(o["axis"], o["axis"].vector(3), "axis")
+        axis = unit(o["axis"], o["axis"].vector(3), "axis")
         return paths.AxisTurn(start, rate * axis)
     at = o.get("at", 1.0).positive()
     if planar:
         t = o["to"]
         to = t.vector(1, kind="angle") if isinstance(t.value, list) else np.array([t.angle()])
-        return paths.AxisTurn(start, (to - start) / at)
-    to = o["to"].vector(3)
+        return paths.AxisTurn(start, _rate(o, (to - start) / at))
+    to = o["to"].vector(3, kind="angle")
     how = o.get("interpolate", "axis").choice(("axis", "rotvec"))
     if how == "rotvec":
-        return paths.RotvecLinear(start, (to - start) / at)
+        return paths.RotvecLinear(start, _rate(o, (to - start) / at))
     turn = rotations.rotvec(rotations.matrix(to) @ rotations.matrix(start).T)
-    return paths.AxisTurn(start, turn / at)
+    return paths.AxisTurn(start, _rate(o, turn / at))
 
 
-def _unit(f: Field, v: np.ndarray, what: str) -> np.ndarray:
+def _rate(o: Field, rate: np.ndarray) -> np.ndarray:
+    """An orientation rate (rad per unit s) from ``to`` and ``at``, bounded like an angle."""
+    if not np.max(np.abs(rate)) <= MAX_ANGLE:
+        raise o["at"].error(
+            f"turning to 'to' by s = 'at' needs {np.max(np.abs(rate)):.3g} rad per unit s;"
+            f" at most {MAX_ANGLE:g}"
+        )
+    return rate
+
+
+def pose(f: Field, platform) -> np.ndarray:
+    """A pose: position coordinates (m), then orientation angles (rad), each bounded."""
+    values = f.vector(platform.pose_size)  # the length and the numbers
+    k = platform.position_size
+    for i in range(platform.pose_size):
+        f[i].coordinate() if i < k else f[i].angle()
+    return values
+
+
+def unit(f: Field, v: np.ndarray, what: str) -> np.ndarray:
+    """``v / |v|``; refuses the zero vector (scaled first: ``|v|`` may overflow)."""
+    big = float(np.max(np.abs(v))) if v.size else 0.0
+    if not big > 0:
+        raise f.error(f"{what} must not be the zero vector")
+    v = v / big
     norm = np.linalg.norm(v)
-    if norm < 1e-12:
+    if big * norm < 1e-12:
         raise f.error(f"{what} must not be the zero vector")
     return v / norm
 

@@ -167,7 +167,7 @@ def build_path(f: Field, mechanism: Mechanism):
 def build_line(f: Field, mechanism: Mechanism) -> Line:
     f.mapping(("type", "start", "angle", "direction", "s_range"))
     dim = mechanism.platform.pose_size
-    start = f["start"].vector(dim)
+    start = f["start"].vector(dim, kind="coordinate")
     if f.has("angle") == f.has("direction"):
         raise f.error("give exactly one of 'angle' (planar) or 'direction'")
     if f.has("angle"):
@@ -178,11 +178,7 @@ def build_line(f: Field, mechanism: Mechanism) -> Line:
         a = f["angle"].angle()
         direction = np.array([np.cos(a), np.sin(a)])
     else:
-        direction = f["direction"].vector(dim)
-        norm = np.linalg.norm(direction)
-        if norm == 0:
-            raise f["direction"].error("direction must not be the zero vector")
-        direction = direction / norm
+        direction = path_specs.unit(f["direction"], f["direction"].vector(dim), "direction")
     return Line(start, direction, s_range(f))
 
 
@@ -193,8 +189,8 @@ def s_range(f: Field) -> tuple[float, float]:
     r = f["s_range"]
     if not isinstance(r.value, list) or len(r.value) != 2:
         raise r.error("expected [lo, hi]")
-    lo = -np.inf if r.value[0] is None else r[0].number()
-    hi = np.inf if r.value[1] is None else r[1].number()
+    lo = -np.inf if r.value[0] is None else r[0].coordinate()
+    hi = np.inf if r.value[1] is None else r[1].coordinate()
     if not lo < hi:
         raise r.error(f"empty range: lo ({lo:g}) must be below hi ({hi:g})")
     return (lo, hi)
@@ -203,7 +199,7 @@ def s_range(f: Field) -> tuple[float, float]:
 def build_start(f: Field, mechanism: Mechanism, path) -> tuple[np.ndarray, str]:
     f.mapping(("theta", "modes", "s"))
     n = mechanism.n
-    s0 = f.get("s", 0.0).number()
+    s0 = f.get("s", 0.0).coordinate()
     lo, hi = path.s_range
     if not lo <= s0 <= hi:
         raise f["s"].error(f"start s = {s0:g} lies outside path.s_range [{lo:g}, {hi:g}]")
