@@ -12,7 +12,7 @@ from rich.markup import escape
 from sccli.cli.common import SetOption, out, out_path, output_file, user_errors
 from sccli.spec import SpecError, build_mechanism, load_scenario
 from sccli.spec.fields import Field
-from sccli.spec.scenario import build_path, scenario_file
+from sccli.spec.scenario import _argument, build_path, scenario_file
 from sccli.spec.yamlio import read_yaml
 
 
@@ -179,9 +179,14 @@ def _mechanism(text: str):
     library name or the file as given), ``source`` is the resolved file when the mechanism
     is defined inline in a file, else None."""
     path = Path(text)
-    if path.suffix in (".yaml", ".yml") or path.is_file():
-        if not path.is_file():
-            raise SpecError(f"{text}: no such mechanism file")
+    try:
+        as_file, is_file = path.suffix in (".yaml", ".yml") or path.is_file(), path.is_file()
+    except (OSError, ValueError) as e:  # a name too long, a NUL byte
+        reason = getattr(e, "strerror", None) or str(e)
+        raise SpecError(f"MECHANISM {_argument(text)}: not a usable file name ({reason})") from None
+    if as_file:
+        if not is_file:
+            raise SpecError(f"MECHANISM {_argument(text)}: no such mechanism file")
         doc = read_yaml(path)
         root = Field(doc, "", str(path))
         node = root["mechanism"] if isinstance(doc, dict) and "mechanism" in doc else root

@@ -31,7 +31,7 @@ from sccli.mechanisms import (
     SpatialPosePlatform,
     SpatialRotaryRod,
 )
-from sccli.spec.fields import Field
+from sccli.spec.fields import MIN_LENGTH, Field
 from sccli.spec.path_specs import unit
 
 PLATFORMS = {
@@ -81,6 +81,7 @@ def _mechanism(f: Field, name: str, kind: str, model, legs, dim: int) -> Mechani
         [point(leg["attach"], dim) if leg.has("attach") else np.zeros(dim) for leg in legs]
     )
     platform = PLATFORMS[kind]
+    _check_geometry(f["legs"], kind, model, attach)
     if hasattr(platform, "length"):
         radius = float(np.max(np.linalg.norm(attach, axis=1)))
         platform = dataclasses.replace(platform, length=radius if radius > 0 else 1.0)
@@ -92,6 +93,57 @@ def _mechanism(f: Field, name: str, kind: str, model, legs, dim: int) -> Mechani
         attach=attach,
         source=f.get("source", "").string(),
     )
+
+
+#: Points closer than this fraction of the mechanism's size are the same point.
+SAME_POINT = 1e-9
+
+
+def _check_geometry(f: Field, kind: str, model, attach: np.ndarray) -> None:
+    """Refuse, before any computation, a geometry singular in every configuration.
+
+    * a mechanism smaller than :data:`~sccli.spec.fields.MIN_LENGTH` (all points at one);
+    * a pose platform whose attachment points all coincide (planar) or lie on one line
+      (spatial): the platform can turn about them, ``D_p phi`` is singular everywhere;
+    * prismatic legs: two with the same base and attachment (identical constraints), or
+      all bases at one point on a pose platform (every leg line through that point).
+    """
+    base = model.base
+    size = max(float(np.max(np.abs(base))), float(np.max(np.abs(attach))))
+    if isinstance(model, (PlanarRotaryRod, SpatialRotaryRod)):
+        size = max(size, float(np.max(model.arm + model.rod)))
+    if size < MIN_LENGTH:
+        raise f.error(
+            f"every base and attachment point lies within {MIN_LENGTH:g} m of the origin:"
+            " the mechanism has no size"
+        )
+    tol = SAME_POINT * size
+    pose = kind in ("planar_pose", "spatial_pose")
+    spread = attach - attach.mean(axis=0)
+    rank = int(np.sum(np.linalg.svd(spread, compute_uv=False) > tol)) if pose else 0
+    if pose and rank < (1 if kind == "planar_pose" else 2):
+        where = "at one platform point" if rank == 0 else "on one line"
+        raise f.error(
+            f"all legs attach {where}: the platform can turn about it in every"
+            " configuration (D_p phi is singular everywhere); give distinct 'attach' points"
+        )
+    if not isinstance(model, PrismaticLeg):
+        return
+    n = len(base)
+    for j in range(n):
+        for i in range(j):
+            if np.all(np.abs(base[i] - base[j]) <= tol) and np.all(
+                np.abs(attach[i] - attach[j]) <= tol
+            ):
+                raise f[j].error(
+                    f"legs {i + 1} and {j + 1} have the same base and attachment: their"
+                    " constraints coincide, so the Jacobian is singular everywhere"
+                )
+    if pose and np.all(np.abs(base - base[0]) <= tol):
+        raise f.error(
+            "all prismatic legs start at one base point: every leg line passes through it"
+            " (D_p phi is singular everywhere); give distinct 'base' points"
+        )
 
 
 def build_planar_rotary_rod(f: Field, name: str) -> Mechanism:

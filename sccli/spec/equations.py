@@ -85,7 +85,23 @@ def build_equations(f: Field, name: str) -> EquationMechanism:
     )
 
 
+#: Compiled constraint sets already checked, by (trees, outputs, actuators): loading one
+#: scenario twice (``--b``, ``scp map --scenario``, a test suite) compiles it once.
+_COMPILED: dict = {}
+#: Most constraint sets kept.
+MAX_COMPILED = 32
+
+
 def _compile(trees, outputs, actuators, items):
+    key = (tuple(trees), tuple(outputs), tuple(actuators))
+    if key not in _COMPILED:
+        if len(_COMPILED) >= MAX_COMPILED:
+            _COMPILED.pop(next(iter(_COMPILED)))
+        _COMPILED[key] = _compile_checked(trees, outputs, actuators, items)
+    return _COMPILED[key]
+
+
+def _compile_checked(trees, outputs, actuators, items):
     import sympy
 
     # Internal symbol names: the code lambdify generates never contains a user's string.
