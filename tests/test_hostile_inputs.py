@@ -96,7 +96,7 @@ def test_huge_integers_are_refused_as_numbers(value):
 
 def test_an_output_file_that_is_a_folder_is_refused_before_computing():
     o = cli(["classify", "five_bar_paper", "--out", "res"], {"res/events.csv": None})
-    assert "--out" in o.stderr and "res/events.csv is a folder" in message(o)
+    assert "--out: cannot write to res: res/events.csv is a folder" in message(o)
 
 
 def test_an_unwritable_output_fails_with_exit_3_naming_the_folder(monkeypatch):
@@ -106,7 +106,7 @@ def test_an_unwritable_output_fails_with_exit_3_naming_the_folder(monkeypatch):
     monkeypatch.setattr("sccli.report.files.write_set", refuse)
     o = cli(["classify", "five_bar_paper", "--max-arc", "1", "--out", "res"], expect=(3,),
             outputs=["res"])  # fmt: skip
-    assert "cannot write to 'res': Permission denied" in message(o)
+    assert "cannot write to res: Permission denied" in message(o)
 
 
 @pytest.mark.parametrize("arg", ["x" * 300, "x" * 300 + ".yaml"])
@@ -275,11 +275,18 @@ def test_a_glob_or_folder_scenario_argument_is_named(arg, reason):
 
 @pytest.mark.parametrize(
     "block", ["run: {duration: .nan}", "classify: {direction: sideways}", "run: {b: 0}",
-              "classify: {tol: -1}", "run: {gain: [1, 2, 3]}", "classify: {max_arc: .inf}"],
+              "classify: {tol: -1}", "run: {gain: [1, 2, 3]}", "classify: {max_arc: .inf}",
+              "start: {s: .nan}", "start: {modes: [1, 1, 1]}", "description: [1]",
+              "name: 5", "path: {type: line, start: [0, -1.5], angle: 135deg, s_range: [1, 0]}",
+              "mechanism: {type: prismatic, platform: point2, legs: [{base: [0, 0]}]}"],
 )  # fmt: skip
 def test_show_validates_every_block(block):
-    o = cli(["show", "case.yaml"], {"case.yaml": SCENARIO + block + "\n"})
-    assert f"case.yaml: {block.split(':')[0]}." in o.stderr
+    """``show`` uses only the mechanism, path and start, yet refuses a bad block of any kind:
+    a file is valid or not whatever the command."""
+    key = block.split(":")[0]
+    text = "\n".join(line for line in SCENARIO.splitlines() if not line.startswith(key + ":"))
+    o = cli(["show", "case.yaml"], {"case.yaml": text + "\n" + block + "\n"})
+    assert f"case.yaml: {key}" in o.stderr
 
 
 def test_rich_markup_in_an_output_path_is_printed_as_text():

@@ -97,7 +97,11 @@ def default_output_dir(name: str) -> Path:
 
 
 def _shown(path) -> str:
-    text = repr(str(path))
+    """A path for a message: as is, or quoted with escapes when it is not plain printable
+    text, cut to 80 characters."""
+    text = str(path)
+    if not text.isprintable() or text != text.strip():
+        text = repr(text)
     return text if len(text) <= 80 else text[:77] + "..."
 
 
