@@ -12,6 +12,7 @@ from rich.markup import escape
 from sccli.cli.common import SetOption, out, out_path, output_file, user_errors
 from sccli.spec import SpecError, build_mechanism, load_scenario
 from sccli.spec.fields import Field
+from sccli.spec.overrides import quoted
 from sccli.spec.scenario import _argument, build_path, scenario_file
 from sccli.spec.yamlio import read_yaml
 
@@ -228,9 +229,9 @@ def _path_option(fields, prefix: str):
     except SpecError as e:
         message = str(e)
         for a in fields or []:
-            head = f"--set {(prefix + a)!r}"
+            head = f"--set {quoted(prefix + a)}"
             if message.startswith(head):
-                raise SpecError(f"--path {a!r}" + message[len(head) :]) from None
+                raise SpecError(f"--path {quoted(a)}" + message[len(head) :]) from None
         raise
 
 

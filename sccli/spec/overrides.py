@@ -22,19 +22,19 @@ def parse_assignment(text: str) -> tuple[list[str], object]:
     key, sep, raw = text.partition("=")
     keys = [k.strip() for k in key.split(".")]
     if not sep or not all(keys):
-        raise SpecError(f"--set {_short(text)}: expected key=value, e.g. path.angle=120deg")
+        raise SpecError(f"--set {quoted(text)}: expected key=value, e.g. path.angle=120deg")
     if len(keys) > MAX_DEPTH:
-        raise SpecError(f"--set {_short(text)}: a key of more than {MAX_DEPTH} parts")
+        raise SpecError(f"--set {quoted(text)}: a key of more than {MAX_DEPTH} parts")
     try:
         value = parse_yaml(raw, "value") if raw.strip() else None
     except YamlLimitError as e:
-        raise SpecError(f"--set {_short(text)}: {e}") from None
+        raise SpecError(f"--set {quoted(text)}: {e}") from None
     except SpecError:  # not YAML: the text itself
         value = raw
     return keys, value
 
 
-def _short(text: str) -> str:
+def quoted(text: str) -> str:
     """``text`` quoted for a message, cut to 80 characters."""
     shown = repr(text)
     return shown if len(shown) <= 80 else shown[:77] + "..."
@@ -62,10 +62,10 @@ def _assign(doc, keys: list[str], value, text: str) -> None:
         where = ".".join(keys[: depth + 1])
         if isinstance(node, list):
             if not _INDEX.match(key) or not -len(node) <= int(key) < len(node):
-                raise SpecError(f"--set {_short(text)}: {where}: no list element {key!r}")
+                raise SpecError(f"--set {quoted(text)}: {where}: no list element {key!r}")
             key = int(key)
         elif not isinstance(node, dict):
-            raise SpecError(f"--set {_short(text)}: {where}: cannot set a field inside a value")
+            raise SpecError(f"--set {quoted(text)}: {where}: cannot set a field inside a value")
         if last:
             node[key] = value
         else:
