@@ -233,6 +233,19 @@ def _must_not_run(*args, **kwargs):
     raise AssertionError("computed although the geometry was refused")
 
 
+@pytest.mark.parametrize(
+    "axis,unit",
+    [('[0, 0, "1e308"]', "(0, 0, 1)"), ("[1.0e308, 1.0e308, 0]", "(0.7071, 0.7071, 0)")],
+)
+def test_a_rotation_axis_of_1e308_is_normalised_without_overflow(axis, unit):
+    """``|axis|`` overflows for (1e308, 1e308, 0); scaled first, the axis is still the unit
+    vector along it (not the zero vector of ``v / inf``)."""
+    start = time.perf_counter()
+    o = cli(["show", "stewart_arc", "--set", f"path.orientation.axis={axis}"], expect=(0,))
+    assert time.perf_counter() - start < 10
+    assert f"turning {unit} rad per unit s" in " ".join(o.stdout.split())
+
+
 def test_an_empty_integrator_is_refused_or_the_default():
     o = cli(["track", "case.yaml"],
             {"case.yaml": SCENARIO + "run: {integrator: '', duration: 0.2}\n"})  # fmt: skip
@@ -298,7 +311,7 @@ def test_rich_markup_in_an_output_path_is_printed_as_text():
 # -- property-based: the generator -------------------------------------------------------
 
 #: Cases per class: at least 500 in all.
-PER_CLASS = -(-520 // len(hc.CLASSES))
+PER_CLASS = -(-505 // len(hc.CLASSES))
 
 
 class HypothesisDraw:

@@ -181,7 +181,7 @@ class Field:
         if not isinstance(self.value, str):
             raise self.error(f"expected a string, got {_show(self.value)}")
         for i, ch in enumerate(self.value):
-            if ch in "\t\n" or ch.isprintable() or (ch == " "):
+            if ch in "\t\n\r" or ch.isprintable():
                 continue
             if "\ud800" <= ch <= "\udfff":
                 problem = "a lone surrogate (not encodable as UTF-8)"
