@@ -169,6 +169,12 @@ start: {theta: [-90deg, -90deg]}
 """
 
 
+def test_an_actuator_scale_of_1e308_is_refused_as_a_length():
+    """Found by the campaign (seed 2026): scale 1e308 reached a least-squares solve."""
+    o = cli(["track", EXAMPLES / "five_bar_equations.yaml", "--set", "mechanism.scale=1.0e308"])
+    assert "mechanism.scale: expected a length between 1e-06 and 1e+06 m" in message(o)
+
+
 def test_nested_powers_that_overflow_along_the_run_stop_with_exit_3():
     o = cli(["track", "case.yaml", "--duration", "2"], {"case.yaml": POW}, expect=(3,))
     assert "non-finite state" in o.stderr

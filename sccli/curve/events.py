@@ -199,7 +199,10 @@ def polish_type_b(curve: Curve, u: np.ndarray, reach: float = 0.0, iters: int = 
             e = np.zeros(n1)
             e[k] = step
             D[:, k] = (nu_u(x + e) - nu_u(x - e)) / (2 * step)
-        dx = np.linalg.lstsq(np.vstack([J, D]), -np.concatenate([eta, nu]), rcond=None)[0]
+        A, r = np.vstack([J, D]), -np.concatenate([eta, nu])
+        if not (np.isfinite(A).all() and np.isfinite(r).all()):
+            break  # beyond the float range: keep the point reached
+        dx = np.linalg.lstsq(A, r, rcond=None)[0]
         x += dx
         if np.linalg.norm(dx) <= curve.xtol:
             break

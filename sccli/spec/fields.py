@@ -217,14 +217,10 @@ class Field:
         return np.array([getattr(self[i], kind)() for i in range(len(v))], dtype=float)
 
     def lengths(self, size: int | None = None) -> np.ndarray:
-        """A positive length or a list of them."""
+        """A length (see :meth:`length`) or a list of them."""
         if isinstance(self.value, list):
-            out = self.vector(size)
-            for i, x in enumerate(out):
-                if x <= 0:
-                    raise self[i].error(f"expected a positive length, got {x:g}")
-            return out
-        return np.full(size or 1, self.positive())
+            return self.vector(size, kind="length")
+        return np.full(size or 1, self.length())
 
 
 def _show(value: Any) -> str:
