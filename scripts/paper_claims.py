@@ -86,7 +86,7 @@ def five_bar_rows(ex: Example) -> list[tuple[str, str, str]]:
     cl = ex.classify
     norm = tr.eta_norm
     rows = [
-        ("Start theta_i = -pi/2, p_init = (0, -1.5) m: off the manifold (DESIGN: eta_i = -0.0022)",
+        ("Start theta_i = -pi/2, p_init = (0, -1.5) m: off the manifold (eq. 11: eta_i = -0.0022)",
          f"eta(q0) = ({eta0[0]:.5f}, {eta0[1]:.5f}) m^2", "agrees"),
         ("b = 1 for 14 s gives one full-cycle motion around the closed curve (sec. 6.1)",
          f"classify: the curve is {'closed' if cl.closed else 'not closed'} ({cl.status}); "
@@ -103,7 +103,7 @@ def five_bar_rows(ex: Example) -> list[tuple[str, str, str]]:
          f"{', '.join(f'{e.label} x{n}' for e, n in _count(cl.events))}"
          + (f"; the S2 passage is near, not exact: s-measure {s2[0]['measure']:.2g} "
             f"(tol {cl.settings.tol:g})" if s2 and s2[0]["near"] else ""),
-         "agrees for S1; S2 is met as near-S2 (DESIGN: 'comes near the S2 configuration')"),
+         "agrees for S1; S2 is met as near-S2 (the line passes beside the rods-aligned pose)"),
     ]  # fmt: skip
     for e in s1:
         c = e["chains"][0]
@@ -130,6 +130,7 @@ def five_bar_rows(ex: Example) -> list[tuple[str, str, str]]:
             f"({', '.join(f'{x:+.3f}' for x in e['thetadot'])}) rad/s, sdot = {e['sdot']:+.3f} m/s",
             "agrees approximately (near-S2: small, not zero, joint speeds)",
         ))  # fmt: skip
+    rows += platform_rows(ex, evs)
     rows.append((
         "The system errors decay (Fig. 5; eq. 19: asymptotically stable at regular and S1 points)",
         f"|eta| = {norm[0]:.2g} at t = 0, below 1e-6 from t = {settle_time(tr.t, norm, 1e-6):.2f}"
@@ -141,6 +142,39 @@ def five_bar_rows(ex: Example) -> list[tuple[str, str, str]]:
     return rows
 
 
+def platform_rows(ex: Example, evs: list[dict]) -> list[tuple[str, str, str]]:
+    """The platform singularities (kind P) the five-bar run meets, which the paper omits.
+
+    Closed form: with ``a = l`` the elbow circles touch only at the origin, so both elbows
+    meet there, the rods are collinear and ``D_p phi`` is singular, exactly where
+    ``|p| = m``: on the 135 deg line at the roots of ``|gamma(s)| = m``.
+    """
+    m = float(ex.mechanism.legs.rod[0])
+    start, direction = np.asarray(ex.path.gamma(0.0)), np.asarray(ex.path.tangent(0.0))
+    roots = np.sort(np.roots([direction @ direction, 2 * start @ direction, start @ start - m**2]))
+    ps = [e for e in evs if e["kind"] == "P"]
+    cl = [e for e in ex.classify.events if e.kind == "P"]
+    found = sorted({round(e.s, 8) for e in cl})
+    gap = max(min(abs(e.s - r) for e in cl) for r in roots) if cl else np.inf
+    passes = "; ".join(
+        f"t = {e['t']:.3f} s at s = {e['s']:.6f}, |p| - m = "
+        f"{np.linalg.norm(ex.path.gamma(e['s'])) - m:.1e} m, singular direction "
+        f"({', '.join(f'{x:+.3f}' for x in e['direction'])})"
+        for e in ps
+    )
+    return [(
+        "Not in the paper: where both rods are collinear (both elbows at the origin, |p| = m) "
+        "D_p phi is singular, a platform (direct-kinematic, Type II) singularity outside "
+        "S1-S4: nu stays regular, tracking goes on, but with the motors locked the platform "
+        "can move and the torque to hold a load is unbounded",
+        f"the run meets {len(ps)} (kind P): {passes or 'none'}; classify finds P at s = "
+        f"{', '.join(f'{s:.8f}' for s in found)} against the closed form |gamma(s)| = m, "
+        f"s = {', '.join(f'{r:.8f}' for r in roots)} (largest gap {gap:.1e})",
+        "the paper's run meets two platform singularities; the paper does not mention them"
+        if len(found) == 2 and gap < 1e-9 else "differs",
+    )]  # fmt: skip
+
+
 def hexa_rows(ex: Example) -> list[tuple[str, str, str]]:
     """(paper statement, measured by the tool, verdict) for section 6.2."""
     tr, every = ex.track, events(ex)
@@ -150,7 +184,7 @@ def hexa_rows(ex: Example) -> list[tuple[str, str, str]]:
     first = evs[0] if evs else None
     rows = [
         ("Geometry: from references [8], [9] (not in the paper)",
-         "HEXA-type 6-RUS of DESIGN section 4 (not the paper's dimensions)", "substitute"),
+         "HEXA-type 6-RUS of docs/mechanisms.md (not the paper's dimensions)", "substitute"),
         ("Start -0.704 m on the vertical axis, yaw +0.128 rad, line parallel to x, 10 s, "
          "b = 3e6 with quintic ramps over the first and last 2 s",
          f"as given; run {tr.t[-1]:.1f} s, status {tr.status}", "same settings"),

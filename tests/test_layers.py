@@ -1,5 +1,5 @@
-"""The layering of DESIGN section 5: math modules never import the CLI, reports or specs,
-and importing the command line loads none of the heavy libraries."""
+"""The layering of the package (see sccli/__init__.py): math modules never import the CLI,
+reports or specs, and importing the command line loads none of the heavy libraries."""
 
 from __future__ import annotations
 
@@ -12,7 +12,7 @@ import pytest
 
 PACKAGE = Path(__file__).resolve().parent.parent / "sccli"
 UPPER = ("sccli.cli", "sccli.report", "sccli.spec")
-MATH_LAYERS = ("core", "mechanisms", "curve", "motion")
+MATH_LAYERS = ("core", "mechanisms", "curve", "motion", "branches")
 MATH = sorted(
     p for layer in MATH_LAYERS for p in (PACKAGE / layer).glob("*.py") if p.name != "__init__.py"
 )

@@ -2,13 +2,10 @@
 
 from __future__ import annotations
 
-import math
-import time
 from pathlib import Path
 from typing import Annotated
 
 import typer
-from rich.markup import escape
 
 from sccli.cli.common import (
     EXIT_CHECK,
@@ -17,20 +14,24 @@ from sccli.cli.common import (
     PlotOption,
     ScenarioArg,
     SetOption,
+    check_format,
     check_plot_format,
-    default_output_dir,
+    default_folder,
     echo_raw,
-    err,
     fail,
+    format_option,
     out,
     out_path,
     output_dir,
+    quiet_option,
     user_errors,
-    writing,
+    verbose_option,
+    wrote,
 )
+from sccli.cli.progress import LazyProgress
 from sccli.motion.integrate import INTEGRATORS
 from sccli.report.files import to_json
-from sccli.spec import SpecError, load_scenario
+from sccli.spec import SpecError
 
 Duration = Annotated[float, typer.Option("--duration", help="Seconds (run.duration).")]
 Gain = Annotated[
@@ -42,47 +43,14 @@ Integrator = Annotated[
 ]
 #: The files ``scp track`` writes into its folder.
 TRACK_FILES = ("trajectory.csv", "summary.json")
-Format = Annotated[str, typer.Option("--format", "-f", help="Output format: table or json.")]
-
-
-class LazyProgress:
-    """A ``progress(fraction)`` callback that shows a bar only once a run takes over 1 s."""
-
-    def __init__(self, label: str, delay: float = 1.0):
-        self.label, self.delay, self.start = label, delay, time.perf_counter()
-        self.bar = self.task = None
-
-    def __call__(self, fraction: float) -> None:
-        if self.bar is None:
-            if time.perf_counter() - self.start < self.delay or not err.is_terminal:
-                return
-            from rich.progress import Progress
-
-            self.bar = Progress(console=err, transient=True)
-            self.bar.start()
-            self.task = self.bar.add_task(self.label, total=1.0)
-        self.bar.update(self.task, completed=fraction)
-
-    def close(self) -> None:
-        if self.bar is not None:
-            self.bar.stop()
+Format = Annotated[str, format_option()]
 
 
 def _load(scenario: str, sets: list[str], **run):
-    """Scenario and validated run settings, with the run options applied as ``--set``s."""
-    sets = list(sets or [])
-    if run.get("b") is not None:
-        first = load_scenario(scenario, sets)
-        key = "run.b.value" if isinstance(first.run.value.get("b"), dict) else "run.b"
-        sets.append(f"{key}={run.pop('b')!r}")
-    sets += [f"run.{k}={v}" for k, v in run.items() if v is not None]
-    sc_ = load_scenario(scenario, sets)
-    return sc_, sc_.track_settings, sc_.tolerances
+    """Scenario with the run options applied as ``--set run.<name>=...``."""
+    from sccli.api import with_run
 
-
-def _check_format(fmt: str) -> None:
-    if fmt not in ("table", "json"):
-        raise SpecError(f"--format: expected table or json, got {fmt!r}")
+    return with_run(scenario, sets or [], **run)
 
 
 def track(
@@ -98,6 +66,8 @@ def track(
         Path,
         typer.Option(
             "--out",
+            "-o",
+            metavar="DIR",
             parser=out_path,
             help="Output folder [default: ./scp-out/<scenario name>, the name made one safe"
             " folder name].",
@@ -108,42 +78,55 @@ def track(
         typer.Option("--max-error", help="Exit 1 when max |eta| after the transient exceeds X."),
     ] = None,
     fmt: Format = "table",
+    quiet: Annotated[bool, quiet_option()] = False,
+    verbose: Annotated[
+        bool, verbose_option("Also print the settings and each singular point's note.")
+    ] = False,
     plot: PlotOption = False,
     plot_format: PlotFormatOption = "png",
     sets: SetOption = None,
 ) -> None:
-    """Simulate singularity-consistent tracking (paper eq. 19) and write its trajectory.
+    """Simulate SC tracking (paper eq. 19) and write the trajectory.
 
-    Writes trajectory.csv and summary.json under --out (with --plot, also the figures)."""
-    from sccli.motion.track import track as run_track
+    Writes trajectory.csv and summary.json under --out (with --plot, also the figures);
+    prints the run's figures and the singular points passed (-f csv: those as CSV)."""
+    from sccli.api import run_track
     from sccli.report.figures_track import plot_track
-    from sccli.report.trajectory import track_summary, track_tables, write_track
+    from sccli.report.trajectory import passages_sheet, track_line, track_tables, write_track
 
     with user_errors():
-        _check_format(fmt)
+        check_format(fmt)
         plot_format = check_plot_format(plot_format, plot)
         if max_error is not None and not max_error > 0:
             raise SpecError(f"--max-error: expected a positive number, got {max_error:g}")
-        sc_, run, (tol, near) = _load(
+        sc_ = _load(
             scenario, sets, duration=duration, b=b, gain=gain, rate=rate, integrator=integrator
         )
-        folder = output_dir(out_dir or default_output_dir(sc_.name), files=TRACK_FILES)
-    progress = LazyProgress(f"tracking {sc_.name}")
-    try:
-        result = run_track(sc_.mechanism, sc_.path, sc_.q0, run, tol, near, progress)
-    finally:
-        progress.close()
-    summary = track_summary(result, sc_, run)
-    with writing(folder):
-        paths = write_track(folder, result, summary)
-        if plot:
-            paths += [f.path for f in plot_track(sc_.mechanism, sc_.path, result, folder,
-                                                 plot_format).values()]  # fmt: skip
+        run = sc_.track_settings
+        folder = output_dir(out_dir or default_folder(sc_.name), files=TRACK_FILES)
+    with LazyProgress(f"tracking {sc_.name}", after="finding the singular points") as progress:
+        tracking = run_track(sc_, progress)
+        result, summary = tracking.result, tracking.to_dict()
+        try:
+            progress.stage(f"writing {folder / 'trajectory.csv'}")
+            paths = write_track(folder, result, summary)
+            if plot:
+                progress.stage(f"drawing the figures into {folder}")
+                paths += [f.path for f in plot_track(sc_.mechanism, sc_.path, result, folder,
+                                                     plot_format).values()]  # fmt: skip
+        except OSError as e:
+            progress.close()
+            fail(EXIT_COMPUTE, f"cannot write to {folder}: {e.strerror or e}")
     if fmt == "json":
         echo_raw(to_json(summary))
+    elif fmt == "csv":
+        echo_raw(passages_sheet(summary["events"], notes=True).csv())
+    elif quiet:
+        out.print(track_line(summary), markup=False)
     else:
-        out.print(track_tables(summary))
-        out.print(f"wrote {escape(', '.join(map(str, paths)))}")
+        out.print(track_tables(summary, out.width, verbose))
+    if not quiet:
+        wrote(paths)
     if not result.success:
         fail(EXIT_COMPUTE, f"tracking {result.status}: {result.message}")
     if max_error is not None:
@@ -181,45 +164,43 @@ def compare(
         float, typer.Option("--ramp", help="Seconds of the baselines' quintic start ramp.")
     ] = 1.0,
     fmt: Format = "table",
+    quiet: Annotated[bool, quiet_option("Print one line per method.")] = False,
+    verbose: Annotated[bool, verbose_option("Also print how each failing method failed.")] = False,
     sets: SetOption = None,
 ) -> None:
-    """Compare SC with resolved-rate and damped-least-squares tracking of the same path."""
-    from sccli.motion.baselines import Limits
-    from sccli.motion.compare import compare as run_compare
-    from sccli.report.trajectory import compare_dict, compare_table
+    """Compare SC with resolved-rate and damped-least-squares tracking.
 
-    options = {
-        "--joint-speed-limit": joint_speed_limit,
-        "--path-tol": path_tol,
-        "--damping": damping,
-        "--damping-region": damping_region,
-    }
+    All three track the same path with the same duration, rate, gain and integrator; the
+    baselines follow the time law a user would command (see the table's caption).
+    """
+    from sccli.api import compare_limits, run_compare
+    from sccli.report.trajectory import compare_sheet
+
     with user_errors():
-        _check_format(fmt)
-        for name, value in options.items():
-            if not 0 < value < math.inf:
-                raise SpecError(f"{name}: expected a positive finite number, got {value:g}")
-        if not 0 <= ramp < math.inf:
-            raise SpecError(f"--ramp: expected a finite number >= 0, got {ramp:g}")
-        sc_, run, (tol, near) = _load(
-            scenario, sets, duration=duration, gain=gain, rate=rate, integrator=integrator
-        )
-        if ramp >= run.duration:
-            raise SpecError(
-                f"--ramp: the start ramp ({ramp:g} s) must be shorter than the run"
-                f" ({run.duration:g} s)"
-            )
-    limits = Limits(joint_speed_limit, path_tol, damping, damping_region, ramp)
-    progress = LazyProgress(f"comparing on {sc_.name}")
-    try:
-        comparison = run_compare(sc_.mechanism, sc_.path, sc_.q0, run, limits, tol, near, progress)
-    finally:
-        progress.close()
-    data = compare_dict(comparison, sc_)
+        check_format(fmt)
+        sc_ = _load(scenario, sets, duration=duration, gain=gain, rate=rate, integrator=integrator)
+        limits = compare_limits(
+            sc_, "--", joint_speed_limit=joint_speed_limit, path_tol=path_tol, damping=damping,
+            damping_region=damping_region, ramp=ramp,
+        )  # fmt: skip
+    with LazyProgress(f"comparing on {sc_.name}", after="assessing the runs") as progress:
+        comparison = run_compare(sc_, limits, progress)
+    data = comparison.to_dict()
+    sheet = compare_sheet(data)
     if fmt == "json":
         echo_raw(to_json(data))
+    elif fmt == "csv":
+        echo_raw(sheet.csv())
+    elif quiet:
+        for row in sheet.rows:
+            out.print(f"{row[0]}: passed S1 {'yes' if row[4] else 'no'}; failure {row[5]}",
+                      markup=False)  # fmt: skip
     else:
-        out.print(compare_table(data))
+        out.print(sheet.render(out.width))
+    if verbose and fmt == "table":
+        for row in data["methods"]:
+            if row["failure"] is not None:
+                out.print(f"{row['method']}: {row['failure']['detail']}", markup=False)
     sc_run = comparison.runs[0]
     if not sc_run.success:
         fail(EXIT_COMPUTE, f"SC tracking {sc_run.status}: {sc_run.message}")

@@ -26,8 +26,9 @@ import numpy as np
 
 from sccli.core import paths, rotations
 from sccli.spec.fields import MAX_ANGLE, Field
+from sccli.spec.registry import defaults, keys
 
-_ORIENT = ("to", "at", "interpolate", "axis", "rate")
+_ORIENT = keys("orientation")
 
 
 def build_line(f: Field, mechanism):
@@ -36,7 +37,7 @@ def build_line(f: Field, mechanism):
         from sccli.spec.scenario import build_line as point_line  # the foundation's
 
         return point_line(f, mechanism)
-    f.mapping(("type", "start", "angle", "direction", "orientation", "s_range"))
+    f.mapping(keys("path.line"))
     start = pose(f["start"], platform)
     k = platform.position_size
     if f.has("angle") == f.has("direction"):
@@ -55,14 +56,13 @@ def build_line(f: Field, mechanism):
 def build_arc(f: Field, mechanism):
     platform = mechanism.platform
     k = platform.position_size
-    f.mapping(("type", "center", "start", "axis", "orientation", "s_range"))
+    f.mapping(keys("path.arc"))
     center = f["center"].vector(k, kind="coordinate")
     start = pose(f["start"], platform)
     axis = None
     if k == 3:
-        axis = unit(
-            f.get("axis", [0.0, 0.0, 1.0]), f.get("axis", [0.0, 0.0, 1.0]).vector(3), "axis"
-        )
+        a = f.get("axis", defaults("path.arc")["axis"])
+        axis = unit(a, a.vector(3), "axis")
     elif f.has("axis"):
         raise f["axis"].error("a planar arc turns about the z axis; omit 'axis'")
     path = paths.arc(center, start[:k], _orientation(f, platform, start[k:]), axis, _s_range(f))
@@ -74,7 +74,7 @@ def build_arc(f: Field, mechanism):
 def build_spline(f: Field, mechanism):
     platform = mechanism.platform
     k = platform.position_size
-    f.mapping(("type", "waypoints", "s_range"))
+    f.mapping(keys("path.spline"))
     points = f["waypoints"].items()
     if len(points) < 3:
         raise f["waypoints"].error(
@@ -133,13 +133,13 @@ def _orientation(f: Field, platform, start: np.ndarray):
             return paths.AxisTurn(start, np.array([rate]))
         axis = unit(o["axis"], o["axis"].vector(3), "axis")
         return paths.AxisTurn(start, rate * axis)
-    at = o.get("at", 1.0).positive()
+    at = o.get("at", defaults("orientation")["at"]).positive()
     if planar:
         t = o["to"]
         to = t.vector(1, kind="angle") if isinstance(t.value, list) else np.array([t.angle()])
         return paths.AxisTurn(start, _rate(o, (to - start) / at))
     to = o["to"].vector(3, kind="angle")
-    how = o.get("interpolate", "axis").choice(("axis", "rotvec"))
+    how = o.get("interpolate", defaults("orientation")["interpolate"]).choice(("axis", "rotvec"))
     if how == "rotvec":
         return paths.RotvecLinear(start, _rate(o, (to - start) / at))
     turn = rotations.rotvec(rotations.matrix(to) @ rotations.matrix(start).T)

@@ -13,6 +13,8 @@ Format (every key optional)::
       transient: 3.0          # s: |eta| after this time is the tracking error
       rtol: 1.0e-10           # adaptive integrator only
       atol: 1.0e-12
+      branch: stall           # at a Type B point: stall, continue, switch, or a list with
+                              # one choice per encounter, e.g. [switch, continue]
 """
 
 from __future__ import annotations
@@ -24,33 +26,16 @@ import numpy as np
 from sccli.motion.integrate import INTEGRATORS
 from sccli.motion.profiles import PROFILES, Constant, Quintic
 from sccli.spec.fields import Field
+from sccli.spec.registry import defaults, keys
 
-_KEYS = (
-    "duration",
-    "b",
-    "gain",
-    "rate",
-    "integrator",
-    "normalize",
-    "transient",
-    "rtol",
-    "atol",
-)
-_B_KEYS = ("profile", "value", "ramp", "sign")
+_KEYS = keys("run")
+_B_KEYS = keys("run.b")
 
 #: Most control steps one run may take (1e7 steps of RK4 is about a minute for a five-bar).
 MAX_STEPS = 10_000_000
 
-DEFAULTS = {
-    "duration": 10.0,
-    "b": 1.0,
-    "gain": 10.0,
-    "rate": 1000.0,
-    "integrator": "rk4",
-    "normalize": False,
-    "rtol": 1e-10,
-    "atol": 1e-12,
-}
+#: Defaults of the ``run`` block (:data:`sccli.spec.registry.BLOCKS`).
+DEFAULTS = defaults("run")
 
 
 @dataclass(frozen=True)
@@ -77,6 +62,7 @@ class RunSettings:
     transient: float
     rtol: float
     atol: float
+    branch: tuple = ("stall",)
 
     @property
     def step(self) -> float:
@@ -91,6 +77,7 @@ class RunSettings:
             "integrator": self.integrator,
             "normalize": self.normalize,
             "transient": self.transient,
+            "branch": list(self.branch),
         }
 
 
@@ -128,7 +115,21 @@ def run_settings(f: Field, n: int) -> RunSettings:
         transient=transient,
         rtol=get("rtol").positive(),
         atol=get("atol").positive(),
+        branch=branch_plan(f.get("branch", "stall")),
     )
+
+
+#: Choices of ``run.branch`` (see :mod:`sccli.branches.passage`).
+BRANCH_CHOICES = ("stall", "continue", "switch")
+
+
+def branch_plan(f: Field) -> tuple:
+    """``run.branch``: one choice, or a non-empty list with one choice per Type B encounter."""
+    if isinstance(f.value, list):
+        if not f.value:
+            raise f.error("expected a choice or a non-empty list of choices, got []")
+        return tuple(f[i].choice(BRANCH_CHOICES) for i in range(len(f.value)))
+    return (f.choice(BRANCH_CHOICES),)
 
 
 def gain(f: Field, n: int) -> np.ndarray:
@@ -155,9 +156,9 @@ def b_profile(f: Field, duration: float):
     if not isinstance(f.value, dict):
         return Constant(_nonzero(f))
     f.mapping(_B_KEYS)
-    kind = f.get("profile", "constant").choice(sorted(PROFILES))
+    kind = f.get("profile", defaults("run.b")["profile"]).choice(sorted(PROFILES))
     value = _nonzero(f["value"])
-    sign = f.get("sign", 1).sign()
+    sign = f.get("sign", defaults("run.b")["sign"]).sign()
     if kind == "constant":
         if f.has("ramp"):
             raise f["ramp"].error("a constant profile has no ramps; use profile: quintic")
