@@ -241,15 +241,20 @@ def _must_not_run(*args, **kwargs):
 
 @pytest.mark.parametrize(
     "axis,unit",
-    [('[0, 0, "1e308"]', "(0, 0, 1)"), ("[1.0e308, 1.0e308, 0]", "(0.7071, 0.7071, 0)")],
+    [('[0, 0, "1e308"]', (0, 0, 1)), ("[1.0e308, 1.0e308, 0]", (0.5**0.5, 0.5**0.5, 0))],
 )
 def test_a_rotation_axis_of_1e308_is_normalised_without_overflow(axis, unit):
     """``|axis|`` overflows for (1e308, 1e308, 0); scaled first, the axis is still the unit
     vector along it (not the zero vector of ``v / inf``)."""
+    import numpy as np
+
+    from sccli.spec import load_scenario
+
     start = time.perf_counter()
-    o = cli(["show", "stewart_arc", "--set", f"path.orientation.axis={axis}"], expect=(0,))
+    cli(["show", "stewart_arc", "--set", f"path.orientation.axis={axis}"], expect=(0,))
     assert time.perf_counter() - start < 10
-    assert f"turning {unit} rad per unit s" in " ".join(o.stdout.split())
+    omega = load_scenario("stewart_arc", [f"path.orientation.axis={axis}"]).path.orientation.omega
+    assert np.allclose(omega, unit, atol=1e-15)  # rate 1 rad per unit s about the unit axis
 
 
 def test_an_empty_integrator_is_refused_or_the_default():
@@ -270,7 +275,7 @@ def test_an_empty_integrator_is_refused_or_the_default():
 def test_a_scenario_name_never_chooses_where_files_go(name, folder):
     text = SCENARIO.replace("name: x", f"name: '{name.replace('{outside}', 'OUTSIDE')}'")
     o = cli(["track", "case.yaml", "--duration", "0.2"], {"case.yaml": text}, expect=(0,))
-    written = o.stdout.split("wrote ")[-1].split(",")[0].strip()
+    written = o.stderr.split("wrote ")[-1].split(",")[0].strip()
     parts = Path(written).parts
     assert parts[0] == "scp-out" and len(parts) == 3 and parts[2] == "trajectory.csv"
     assert folder is None or parts[1] == folder
@@ -311,7 +316,7 @@ def test_show_validates_every_block(block):
 def test_rich_markup_in_an_output_path_is_printed_as_text():
     o = cli(["track", "five_bar_paper", "--duration", "0.2", "--out", "[/]x"], expect=(0,),
             outputs=["[/]x"])  # fmt: skip
-    assert "wrote [/]x/trajectory.csv" in o.stdout
+    assert "wrote [/]x/trajectory.csv" in o.stderr
 
 
 # -- property-based: the generator -------------------------------------------------------

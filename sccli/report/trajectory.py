@@ -70,15 +70,15 @@ def track_sheets(summary: dict, verbose: bool = False) -> tuple[Sheet, Sheet]:
         head.add("gain", vector(st["gain"]))
         head.add("normalize", str(st["normalize"]).lower())
         head.add("start", summary["start"])
-    head.add("|eta| initial / max", f"{eta['initial']:.3g} / {eta['max']:.3g}")
+    head.add("|eta| initial / max", f"{_g(eta['initial'], 3)} / {_g(eta['max'], 3)}")
     after = eta["max_after_transient"]
     head.add(
         f"max |eta| after {eta['transient']:g} s",
         f"{after:.3g}" if after is not None else f"none: {eta['max_after_transient_reason']}",
     )
-    head.add("final |eta|", f"{eta['final']:.3g}")
-    head.add("max |thetadot|", f"{summary['max_joint_speed']:.4g}")
-    head.add("max |sdot|", f"{summary['max_sdot']:.4g}")
+    head.add("final |eta|", _g(eta["final"], 3))
+    head.add("max |thetadot|", _g(summary["max_joint_speed"], 4))
+    head.add("max |sdot|", _g(summary["max_sdot"], 4))
     back = summary["closest_return_to_start"]
     if back["t"] is None:
         head.add("closest return to start", back["reason"])
@@ -93,6 +93,12 @@ def track_sheets(summary: dict, verbose: bool = False) -> tuple[Sheet, Sheet]:
             + (f"; {p['note']}" if p["note"] else ""),
         )
     return head, passages_sheet(summary["events"], verbose)  # fmt: skip
+
+
+def _g(x, digits: int) -> str:
+    """``x`` to ``digits`` significant digits; a null (a non-finite value: a run that broke
+    down, its reason is in the JSON) shows as ``-``."""
+    return "-" if x is None else f"{x:.{digits}g}"
 
 
 def passages_sheet(events: list, notes: bool = False) -> Sheet:
