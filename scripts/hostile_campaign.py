@@ -81,15 +81,17 @@ def run_forked(case: hc.Case, cwd: Path, timeout: float) -> hc.Outcome:
             sys.stderr.flush()
             os._exit(code)
     code = None
-    while time.perf_counter() - start < timeout:
-        done, status = os.waitpid(pid, os.WNOHANG)
-        if done:
-            code = os.waitstatus_to_exitcode(status)
-            break
-        time.sleep(0.01)
-    else:
-        os.kill(pid, signal.SIGKILL)
-        os.waitpid(pid, 0)
+    try:
+        while time.perf_counter() - start < timeout:
+            done, status = os.waitpid(pid, os.WNOHANG)
+            if done:
+                code = os.waitstatus_to_exitcode(status)
+                break
+            time.sleep(0.01)
+    finally:
+        if code is None:  # a hang, or this campaign interrupted: the child goes too
+            os.kill(pid, signal.SIGKILL)
+            os.waitpid(pid, 0)
     read = lambda p: p.read_text(errors="replace") if p.exists() else ""  # noqa: E731
     return hc.Outcome(code, read(out_path), read(err_path), time.perf_counter() - start)
 
@@ -117,6 +119,7 @@ def campaign(cases: int, seed: int, timeout: float, runner, show: int) -> int:
     slowest = []
     root = Path(tempfile.mkdtemp(prefix="hostile-"))
     started = time.perf_counter()
+    done = 0
     try:
         for i in range(cases):
             case = hc.make_case(RandomDraw(rng), hc.CLASSES[i % len(hc.CLASSES)])
@@ -138,10 +141,13 @@ def campaign(cases: int, seed: int, timeout: float, runner, show: int) -> int:
                 tallies[key] += 1
                 examples[key].append(f"{case.describe()}\n      -> {p}")
             shutil.rmtree(sandbox, ignore_errors=True)
+            done += 1
+    except KeyboardInterrupt:  # Ctrl-C or SIGTERM: the tallies of the cases run so far
+        print(f"interrupted after {done} of {cases} cases")
     finally:
         shutil.rmtree(root, ignore_errors=True)
     elapsed = time.perf_counter() - started
-    print(f"cases: {cases} (seed {seed}, timeout {timeout:g} s, {elapsed:.0f} s in all)")
+    print(f"cases: {done} (seed {seed}, timeout {timeout:g} s, {elapsed:.0f} s in all)")
     print("exit codes: " + ", ".join(f"{k}: {v}" for k, v in sorted(codes.items(), key=str)))
     for kind in hc.CLASSES:
         row = per_class.get(kind, {})
@@ -175,6 +181,10 @@ def warm_up() -> None:
         load_scenario(str(path))
 
 
+def _interrupt(signum, frame):
+    raise KeyboardInterrupt
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--cases", type=int, default=2000)
@@ -185,6 +195,7 @@ def main() -> None:
     a = parser.parse_args()
     if not a.exec:
         warm_up()
+    signal.signal(signal.SIGTERM, _interrupt)
     runner = run_exec if a.exec else run_forked
     sys.exit(campaign(a.cases, a.seed, a.timeout, runner, a.show))
 
