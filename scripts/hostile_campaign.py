@@ -182,6 +182,7 @@ def warm_up() -> None:
 
 
 def _interrupt(signum, frame):
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)  # once: the tallies still get printed
     raise KeyboardInterrupt
 
 

@@ -100,7 +100,7 @@ def scenario_file(name_or_path: str) -> Path:
         if kind is None:
             pattern = any(c in name_or_path for c in "*?[")
             hint = " (a pattern is not expanded here: name one file)" if pattern else ""
-            raise SpecError(f"SCENARIO {shown}: no such scenario file{hint}")
+            raise SpecError(f"{name_or_path}: no such scenario file{hint}")
         return path
     if not found:
         raise SpecError(
