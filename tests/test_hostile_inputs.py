@@ -294,7 +294,7 @@ def test_out_empty_or_dash_is_refused(out):
 )  # fmt: skip
 def test_a_glob_or_folder_scenario_argument_is_named(arg, reason):
     o = cli(["show", arg])
-    assert (f"SCENARIO {arg!r}" if arg in (".", "") else f"{arg}: ") in o.stderr
+    assert {".": "SCENARIO '.'", "": "SCENARIO:"}.get(arg, f"{arg}: ") in o.stderr
     assert reason in message(o)
 
 
