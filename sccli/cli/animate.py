@@ -16,6 +16,7 @@ from sccli.cli.common import (
     default_folder,
     err,
     fail,
+    out_path,
     output_file,
     quiet_option,
     user_errors,
@@ -37,6 +38,7 @@ def animate(
             "--out",
             "-o",
             metavar="FILE",
+            parser=out_path,
             help="The GIF to write [default: ./scp-out/<scenario>/animation.gif].",
         ),
     ] = None,  # fmt: skip

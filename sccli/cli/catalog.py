@@ -34,12 +34,12 @@ def scenarios(
 ) -> None:
     """List the built-in scenarios, or print one as YAML."""
     from sccli.report.tables import Column, Sheet
-    from sccli.spec.yamlio import read_yaml
+    from sccli.spec.yamlio import read_text, read_yaml
 
     with user_errors():
         check_format(fmt)
         if name:
-            _yaml(scenario_file(name).read_text())
+            _yaml(read_text(scenario_file(name)))
             return
         columns = [
             Column("name", justify="left"),

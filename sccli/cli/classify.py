@@ -23,16 +23,20 @@ from sccli.cli.common import (
     fail,
     format_option,
     out,
+    out_path,
     output_dir,
     quiet_option,
     titled,
     user_errors,
     verbose_option,
+    writing,
     wrote,
 )
 from sccli.spec import SpecError, load_scenario
 
 _CLI = "command line"
+#: The files ``scp classify --out`` writes.
+CLASSIFY_FILES = ("events.csv", "classify.json")
 
 
 def classify(
@@ -68,6 +72,7 @@ def classify(
             "--out",
             "-o",
             metavar="DIR",
+            parser=out_path,
             help="Also write DIR/events.csv and DIR/classify.json (and, with --plot, the figures).",
         ),
     ] = None,
@@ -125,7 +130,7 @@ def classify(
             raise SpecError(f"--max-branch-points: expected a positive integer, got {max_points}")
         folder = Path(out_dir) if out_dir is not None else default_folder(sc_.name)
         if out_dir is not None or plot:
-            output_dir(folder)
+            output_dir(folder, files=CLASSIFY_FILES if out_dir is not None else ())
     found = run_classify(sc_, settings)
     result, data = found.result, found.to_dict()
     graph = None
@@ -136,16 +141,18 @@ def classify(
         graph = branch_graph(sc_.mechanism, sc_.path, result, settings, max_points)
         data = add_to_document(data, graph)
     written = []
-    if out_dir is not None:
-        files = {folder / "events.csv": report.events_csv(result),
-                 folder / "classify.json": to_json(data)}  # fmt: skip
-        write_set(files)
-        written += list(files)
-    if plot:
-        from sccli.report.figures_classify import plot_classify
+    with writing(folder):
+        if out_dir is not None:
+            csv_name, json_name = CLASSIFY_FILES
+            files = {folder / csv_name: report.events_csv(result),
+                     folder / json_name: to_json(data)}  # fmt: skip
+            write_set(files)
+            written += list(files)
+        if plot:
+            from sccli.report.figures_classify import plot_classify
 
-        figures = plot_classify(sc_.mechanism, sc_.path, result, folder, plot_format, graph)
-        written += [f.path for f in figures.values()]
+            figures = plot_classify(sc_.mechanism, sc_.path, result, folder, plot_format, graph)
+            written += [f.path for f in figures.values()]
     summary = report.summary_line(result)
     if quiet:
         out.print(summary, soft_wrap=True)

@@ -13,6 +13,7 @@ from sccli.cli.common import (
     SetOption,
     default_folder,
     err,
+    out_path,
     output_file,
     quiet_option,
     user_errors,
@@ -21,7 +22,8 @@ from sccli.cli.common import (
 from sccli.cli.progress import LazyProgress
 from sccli.spec import SpecError, build_mechanism, load_scenario
 from sccli.spec.fields import Field
-from sccli.spec.scenario import build_path, scenario_file
+from sccli.spec.overrides import quoted
+from sccli.spec.scenario import _argument, build_path, scenario_file
 from sccli.spec.yamlio import read_yaml
 
 
@@ -69,6 +71,7 @@ def map_command(
             "--out",
             "-o",
             metavar="FILE",
+            parser=out_path,
             help="Output image file [default: ./scp-out/<name>/map.png, or map.FORMAT with"
             " --plot-format]; missing folders are created.",
             show_default=False,
@@ -259,9 +262,14 @@ def _mechanism(text: str):
     library name or the file as given), ``source`` is the resolved file when the mechanism
     is defined inline in a file, else None."""
     path = Path(text)
-    if path.suffix in (".yaml", ".yml") or path.is_file():
-        if not path.is_file():
-            raise SpecError(f"{text}: no such mechanism file")
+    try:
+        as_file, is_file = path.suffix in (".yaml", ".yml") or path.is_file(), path.is_file()
+    except (OSError, ValueError) as e:  # a name too long, a NUL byte
+        reason = getattr(e, "strerror", None) or str(e)
+        raise SpecError(f"MECHANISM {_argument(text)}: not a usable file name ({reason})") from None
+    if as_file:
+        if not is_file:
+            raise SpecError(f"MECHANISM {_argument(text)}: no such mechanism file")
         doc = read_yaml(path)
         root = Field(doc, "", str(path))
         node = root["mechanism"] if isinstance(doc, dict) and "mechanism" in doc else root
@@ -303,9 +311,9 @@ def _path_option(fields, prefix: str):
     except SpecError as e:
         message = str(e)
         for a in fields or []:
-            head = f"--set {(prefix + a)!r}"
+            head = f"--set {quoted(prefix + a)}"
             if message.startswith(head):
-                raise SpecError(f"--path {a!r}" + message[len(head) :]) from None
+                raise SpecError(f"--path {quoted(a)}" + message[len(head) :]) from None
         raise
 
 

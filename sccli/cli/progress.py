@@ -45,7 +45,8 @@ class LazyProgress:
                 TimeElapsedColumn,
             )
 
-            self.bar = Progress(SpinnerColumn(), TextColumn("{task.description}"), BarColumn(),
+            label = TextColumn("{task.description}", markup=False)  # a name may hold "[/]"
+            self.bar = Progress(SpinnerColumn(), label, BarColumn(),
                                 TaskProgressColumn(), TimeElapsedColumn(), console=err,
                                 transient=True)  # fmt: skip
             self.bar.start()

@@ -22,6 +22,7 @@ from sccli.cli.common import (
     fail,
     format_option,
     out,
+    out_path,
     output_dir,
     quiet_option,
     user_errors,
@@ -130,7 +131,12 @@ def track(
     out_dir: Annotated[
         Path,
         typer.Option(
-            "--out", "-o", metavar="DIR", help="Output folder [default: ./scp-out/<scenario>]."
+            "--out",
+            "-o",
+            metavar="DIR",
+            parser=out_path,
+            help="Output folder [default: ./scp-out/<scenario name>, the name made one safe"
+            " folder name].",
         ),
     ] = None,
     max_error: Annotated[
@@ -196,7 +202,8 @@ def track(
         if any(whole.values()):
             why = next(k for k, v in whole.items() if v)
             check_memory(run, sc_.mechanism.n, why, copies=2 if plot or dynamics else 1)
-        folder = output_dir(out_dir or default_folder(sc_.name))
+        files = (TRAJECTORY_FORMATS[trajectory].name, "summary.json")
+        folder = output_dir(out_dir or default_folder(sc_.name), files=files)
     # the figures, the torques and the branch passages' summaries need every sample (the
     # torques are written with them, after the run); other runs stream
     keep = Collect() if plot or dynamics or branching(run) else None

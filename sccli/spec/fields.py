@@ -16,6 +16,12 @@ import numpy as np
 
 #: Largest accepted angle magnitude (rad): beyond it cos/sin lose their meaning in float64.
 MAX_ANGLE = 1e6
+#: Largest coordinate or length accepted (m): products of a dozen such numbers (the
+#: cofactors of a 6-chain Jacobian) stay far inside the float64 range.
+MAX_COORDINATE = 1e6
+#: Smallest leg length accepted (m): the solvers' absolute tolerances (1e-9 and below)
+#: must stay small against the mechanism.
+MIN_LENGTH = 1e-6
 
 
 class SpecError(ValueError):
@@ -111,8 +117,30 @@ class Field:
             x = float(v)
         except ValueError:
             raise self.error(f"expected a number, got {_show(v)}") from None
+        except OverflowError:  # an integer beyond the float range
+            raise self.error(f"expected a finite number, got {_show(v)}") from None
         if not math.isfinite(x):
             raise self.error(f"expected a finite number, got {_show(v)}")
+        return x
+
+    def coordinate(self) -> float:
+        """A coordinate of a point (m): a number of magnitude at most :data:`MAX_COORDINATE`."""
+        x = self.number()
+        if abs(x) > MAX_COORDINATE:
+            raise self.error(
+                f"expected a coordinate of magnitude at most {MAX_COORDINATE:g} m,"
+                f" got {_show(self.value)}"
+            )
+        return x
+
+    def length(self) -> float:
+        """A leg length (m) between :data:`MIN_LENGTH` and :data:`MAX_COORDINATE`."""
+        x = self.positive()
+        if not MIN_LENGTH <= x <= MAX_COORDINATE:
+            raise self.error(
+                f"expected a length between {MIN_LENGTH:g} and {MAX_COORDINATE:g} m,"
+                f" got {_show(self.value)}"
+            )
         return x
 
     def positive(self) -> float:
@@ -148,8 +176,18 @@ class Field:
         return v
 
     def string(self) -> str:
+        """A string of printable text (line breaks and tabs allowed): no control characters
+        (a terminal would obey them), no lone surrogates (not encodable as UTF-8)."""
         if not isinstance(self.value, str):
             raise self.error(f"expected a string, got {_show(self.value)}")
+        for i, ch in enumerate(self.value):
+            if ch in "\t\n\r" or ch.isprintable():
+                continue
+            if "\ud800" <= ch <= "\udfff":
+                problem = "a lone surrogate (not encodable as UTF-8)"
+            else:
+                problem = "a control character"
+            raise self.error(f"expected printable text; character {i + 1} is {problem}: {ch!r}")
         return self.value
 
     def choice(self, options) -> str:
@@ -179,16 +217,15 @@ class Field:
         return np.array([getattr(self[i], kind)() for i in range(len(v))], dtype=float)
 
     def lengths(self, size: int | None = None) -> np.ndarray:
-        """A positive length or a list of them."""
+        """A length (see :meth:`length`) or a list of them."""
         if isinstance(self.value, list):
-            out = self.vector(size)
-            for i, x in enumerate(out):
-                if x <= 0:
-                    raise self[i].error(f"expected a positive length, got {x:g}")
-            return out
-        return np.full(size or 1, self.positive())
+            return self.vector(size, kind="length")
+        return np.full(size or 1, self.length())
 
 
 def _show(value: Any) -> str:
-    text = repr(value)
+    try:
+        text = repr(value)
+    except (ValueError, RecursionError):  # an integer of over 4300 digits, a deep list
+        text = f"a {type(value).__name__} too large to show"
     return text if len(text) <= 60 else text[:57] + "..."

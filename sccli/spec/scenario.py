@@ -81,19 +81,42 @@ def known_scenarios() -> list[str]:
 
 
 def scenario_file(name_or_path: str) -> Path:
-    """A YAML file path as given, or the file of a built-in scenario of that name."""
+    """A YAML file path as given, or the file of a built-in scenario of that name.
+
+    Refused (SpecError naming the argument): a folder, a pattern (``*`` is not expanded),
+    a name the file system cannot hold, a built-in name that does not exist."""
+    shown = _argument(name_or_path)
+    if not name_or_path.strip():
+        raise SpecError("SCENARIO: expected a scenario file or a built-in name, got ''")
     path = Path(name_or_path)
-    if path.suffix in (".yaml", ".yml") or path.exists():
-        if not path.is_file():
-            raise SpecError(f"{name_or_path}: no such scenario file")
-        return path
     builtin = SCENARIO_DIR / f"{name_or_path}.yaml"
-    if not builtin.is_file():
+    try:
+        as_file = path.suffix in (".yaml", ".yml") or path.exists()
+        kind = "folder" if path.is_dir() else "file" if path.is_file() else None
+        found = builtin.is_file() and builtin.parent == SCENARIO_DIR
+    except (OSError, ValueError) as e:  # a name too long, a NUL byte, a lone surrogate
+        reason = getattr(e, "strerror", None) or str(e)
+        raise SpecError(f"SCENARIO {shown}: not a usable file name ({reason})") from None
+    if as_file:
+        if kind == "folder":
+            raise SpecError(f"SCENARIO {shown}: is a folder, not a scenario file")
+        if kind is None:
+            pattern = any(c in name_or_path for c in "*?[")
+            hint = " (a pattern is not expanded here: name one file)" if pattern else ""
+            raise SpecError(f"{name_or_path}: no such scenario file{hint}")
+        return path
+    if not found:
         raise SpecError(
-            f"unknown scenario {name_or_path!r}: not a file and not built in;"
+            f"SCENARIO {shown}: unknown scenario: not a file and not built in;"
             f" built-in scenarios: {', '.join(known_scenarios())}"
         )
     return builtin
+
+
+def _argument(text: str) -> str:
+    """A command-line argument quoted for a message (cut to 60 characters, escapes shown)."""
+    shown = repr(text)
+    return shown if len(shown) <= 60 else shown[:57] + "..."
 
 
 def load_scenario(name_or_path: str, overrides: list[str] = ()) -> Scenario:
@@ -157,7 +180,7 @@ def build_path(f: Field, mechanism: Mechanism):
 def build_line(f: Field, mechanism: Mechanism) -> Line:
     f.mapping(keys("path.line", without=("orientation",)))  # point platforms: no orientation
     dim = mechanism.platform.pose_size
-    start = f["start"].vector(dim)
+    start = f["start"].vector(dim, kind="coordinate")
     if f.has("angle") == f.has("direction"):
         raise f.error("give exactly one of 'angle' (planar) or 'direction'")
     if f.has("angle"):
@@ -168,11 +191,7 @@ def build_line(f: Field, mechanism: Mechanism) -> Line:
         a = f["angle"].angle()
         direction = np.array([np.cos(a), np.sin(a)])
     else:
-        direction = f["direction"].vector(dim)
-        norm = np.linalg.norm(direction)
-        if norm == 0:
-            raise f["direction"].error("direction must not be the zero vector")
-        direction = direction / norm
+        direction = path_specs.unit(f["direction"], f["direction"].vector(dim), "direction")
     return Line(start, direction, s_range(f))
 
 
@@ -183,8 +202,8 @@ def s_range(f: Field) -> tuple[float, float]:
     r = f["s_range"]
     if not isinstance(r.value, list) or len(r.value) != 2:
         raise r.error("expected [lo, hi]")
-    lo = -np.inf if r.value[0] is None else r[0].number()
-    hi = np.inf if r.value[1] is None else r[1].number()
+    lo = -np.inf if r.value[0] is None else r[0].coordinate()
+    hi = np.inf if r.value[1] is None else r[1].coordinate()
     if not lo < hi:
         raise r.error(f"empty range: lo ({lo:g}) must be below hi ({hi:g})")
     return (lo, hi)
@@ -193,7 +212,7 @@ def s_range(f: Field) -> tuple[float, float]:
 def build_start(f: Field, mechanism: Mechanism, path) -> tuple[np.ndarray, str]:
     f.mapping(keys("start"))
     n = mechanism.n
-    s0 = f.get("s", defaults("start")["s"]).number()
+    s0 = f.get("s", defaults("start")["s"]).coordinate()
     lo, hi = path.s_range
     if not lo <= s0 <= hi:
         raise f["s"].error(f"start s = {s0:g} lies outside path.s_range [{lo:g}, {hi:g}]")
