@@ -11,11 +11,12 @@ from pathlib import Path
 #: Environment variable that forces the choice: ``numpy``, ``numba`` or ``auto``.
 ENV = "SCCLI_KERNELS"
 #: The numpy seconds above which a process with a warm cache wins by loading numba. Loading
-#: costs about 0.9 s (0.4 s import, 0.5 s first cached call, on a quiet 2-core machine), but
-#: the compiled run also skips the numpy post-processing; the measured break-even is a
-#: five-bar track of about 11 s (22,000 chain-steps, ``benchmarks/kernels_bench.py
-#: --break-even``), i.e. 0.33 s of estimated numpy RK4 time.
-LOAD_COST = 0.33
+#: costs about 0.9 s (0.4 s import, 0.5 s first cached call, on a quiet 2-core machine).
+#: Whole ``scp track five_bar_paper --duration D`` processes, numpy against numba, one run
+#: each (15:22 UTC, 2 cores, load 3.4): D = 14 s: 2.5 / 4.0 s; 40 s: 5.0 / 4.2 s; 80 s:
+#: 8.7 / 4.9 s. The break-even is a five-bar run of about 30 s (60,000 chain-steps), i.e.
+#: 0.9 s of estimated numpy RK4 time; the paper's one-shot 14 s run stays on numpy.
+LOAD_COST = 0.9
 #: The same with an empty cache: compiling every kernel once costs 30 s on the loaded 2-core
 #: machine (load average 5), about 15 s quiet; later processes load the cache.
 COMPILE_COST = 15.0
