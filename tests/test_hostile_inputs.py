@@ -115,6 +115,12 @@ def test_a_scenario_name_beyond_the_file_name_limit_is_named(arg):
     assert "SCENARIO 'xxx" in o.stderr and "File name too long" in message(o)
 
 
+def test_a_map_argument_beyond_the_file_name_limit_is_named():
+    """Found by the final campaign (seed 7777) after merging main's SCENARIO_OR_MECHANISM."""
+    o = cli(["map", "x" * 300, "-r", "20", "--out", "map.png"])
+    assert "MECHANISM 'xxx" in o.stderr and "File name too long" in message(o)
+
+
 def test_scp_scenarios_refuses_a_binary_file_naming_it():
     o = cli(["scenarios", "binary.yaml"], {"binary.yaml": "\udcff\udcfe\x00garbage"})
     assert "binary.yaml: not a UTF-8 text file" in o.stderr

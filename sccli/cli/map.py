@@ -246,8 +246,12 @@ def _is_scenario(text: str) -> bool:
     from sccli.spec import known_scenarios
 
     path = Path(text)
-    if path.suffix in (".yaml", ".yml") or path.is_file():
-        if not path.is_file():
+    try:
+        as_file, is_file = path.suffix in (".yaml", ".yml") or path.is_file(), path.is_file()
+    except (OSError, ValueError):  # a name too long, a NUL byte: not a scenario file
+        return False
+    if as_file:
+        if not is_file:
             return False
         try:
             doc = read_yaml(path)
