@@ -28,6 +28,9 @@ The package, from the command line down (equation numbers are the paper's). The 
 ``motion/``
     ``scp track`` / ``compare``: the closed-loop controller (eq. 19), its integrators and fast
     per-point kernels, the singular points passed, and the resolved-rate / DLS baselines.
+``dynamics/``
+    ``scp track --dynamics``: a lumped inertial model, the flow's exact accelerations, statics
+    and inverse dynamics by virtual work, and a verdict on every singular passage.
 ``mechanisms/``
     Kinematic models (platform + leg model, or equations).
 ``core/``

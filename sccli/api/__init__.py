@@ -201,6 +201,18 @@ def run_track(scenario: Scenario, progress=None) -> Tracking:
     return Tracking(scenario, settings, result)
 
 
+def stream_track(scenario: Scenario, sink, progress=None) -> Tracking:
+    """:func:`run_track` in bounded memory: each chunk of samples goes to
+    ``sink.write(samples)`` (:class:`sccli.motion.samples.Samples`) as the run goes, and the
+    result keeps none of them (:class:`sccli.motion.track.TrackRun`)."""
+    from sccli.motion.track import track_stream
+
+    settings, (tol, near) = scenario.track_settings, scenario.tolerances
+    result = track_stream(scenario.mechanism, scenario.path, scenario.q0, settings, sink, tol,
+                          near, progress)  # fmt: skip
+    return Tracking(scenario, settings, result)
+
+
 #: ``compare`` options and their defaults (the CLI option is ``--joint-speed-limit`` etc.).
 COMPARE_OPTIONS = {
     "joint_speed_limit": 10.0,

@@ -12,8 +12,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numpy as np
-
 from sccli.curve.classify import SCHEMA as CLASSIFY_SCHEMA
 from sccli.curve.classify import ClassifyResult
 from sccli.motion.compare import Comparison as LowComparison
@@ -81,9 +79,10 @@ class Tracking(_Wrapped):
     scenario : Scenario
         The scenario with the run's overrides applied.
     settings : RunSettings
-    result : sccli.motion.track.TrackResult
+    result : sccli.motion.track.TrackResult or TrackRun
         ``t`` (N,), ``q``/``qdot`` (N, n+1), ``eta`` (N, n), ``events`` (passages, each with
-        ``t``, ``kind``, ``label``, ``s``, ``chains``...), ``status``, ``message``.
+        ``t``, ``kind``, ``label``, ``s``, ``chains``...), ``status``, ``message``; a
+        streamed run (:func:`sccli.api.stream_track`) has no samples, only ``stats``.
     """
 
     scenario: Scenario
@@ -101,8 +100,9 @@ class Tracking(_Wrapped):
     def to_dict(self) -> dict:
         """The ``sccli.track/1`` document (``summary.json`` of ``scp track``)."""
         result, sc_ = self.result, self.scenario
+        stats = result.stats  # gathered as the run went (a streamed run keeps no samples)
         eta = {
-            "initial": float(result.eta_norm[0]),
+            "initial": stats.initial_eta,
             "max": result.max_eta,
             "max_after_transient": result.max_eta_after_transient,
             "final": result.final_eta,
@@ -119,12 +119,12 @@ class Tracking(_Wrapped):
             "settings": self.settings.to_dict(),
             "status": result.status,
             "message": result.message,
-            "samples": len(result.t),
-            "t_end": float(result.t[-1]),
+            "samples": stats.samples,
+            "t_end": stats.t_end,
             "events": [e.to_dict() for e in result.events],
             "eta": eta,
             "max_joint_speed": result.max_joint_speed,
-            "max_sdot": float(np.abs(result.qdot[:, 0]).max()),
+            "max_sdot": stats.max_sdot,
             "closest_return_to_start": result.closest_return().to_dict(),
         }
         passages = result.extra.get("branch_passages", [])

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Annotated
 
@@ -41,9 +42,44 @@ Rate = Annotated[float, typer.Option("--rate", help="Control rate in Hz (run.rat
 Integrator = Annotated[
     str, typer.Option("--integrator", help=f"One of: {', '.join(INTEGRATORS)} (run.integrator).")
 ]
-#: The files ``scp track`` writes into its folder.
-TRACK_FILES = ("trajectory.csv", "summary.json")
 Format = Annotated[str, format_option()]
+Trajectory = Annotated[
+    str,
+    typer.Option(
+        "--trajectory",
+        help="Trajectory file format: csv (trajectory.csv) or npz (trajectory.npz, numpy"
+        " arrays; smaller and faster for long runs).",
+    ),
+]
+#: Runs whose samples must all be held in memory (``--plot``, ``compare``, ``animate``, the
+#: adaptive integrator, ``run.branch``) are refused above this estimate; ``track`` streams.
+MEMORY_BUDGET = 2 * 1024**3
+
+
+class Tee:
+    """A sink that hands each chunk of samples to several sinks."""
+
+    def __init__(self, *sinks):
+        self.sinks = sinks
+
+    def write(self, samples) -> None:
+        for sink in self.sinks:
+            sink.write(samples)
+
+
+def check_memory(run, n: int, why: str, copies: int = 1) -> None:
+    """Refuse (a usage error) a run whose samples held in memory would exceed
+    :data:`MEMORY_BUDGET`; the message gives the estimate and what to do instead."""
+    from sccli.motion.track import memory_estimate
+
+    need = copies * memory_estimate(run, n)
+    if need > MEMORY_BUDGET:
+        raise SpecError(
+            f"{why} holds the whole run in memory: {run.duration:g} s at {run.rate:g} Hz would"
+            f" need about {need / 1024**3:.1f} GiB (limit {MEMORY_BUDGET / 1024**3:.0f} GiB);"
+            " shorten run.duration, lower run.rate, or run `scp track` without --plot and with"
+            " the rk4 integrator, which streams its samples"
+        )
 
 
 def _load(scenario: str, sets: list[str], **run):
@@ -51,6 +87,36 @@ def _load(scenario: str, sets: list[str], **run):
     from sccli.api import with_run
 
     return with_run(scenario, sets or [], **run)
+
+
+def torque_limits(text: str | None, n: int):
+    """``--max-torque``: one positive number or ``n`` of them; None when not given."""
+    if text is None:
+        return None
+    import numpy as np
+    import yaml
+
+    try:
+        value = yaml.safe_load(text)
+    except yaml.YAMLError:
+        value = text
+    values = value if isinstance(value, list) else [value]
+    ok = all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in values)
+    if not ok or len(values) not in (1, n) or not all(0 < x < math.inf for x in values):
+        raise SpecError(
+            f"--max-torque: expected a positive number or {n} of them (one per actuator),"
+            f" got {text!r}"
+        )
+    return np.broadcast_to(np.array(values, dtype=float), (n,))
+
+
+def check_dynamics(scenario) -> None:
+    """Torques need inertial data: the mechanism's ``dynamics`` or the scenario's ``payload``."""
+    if scenario.dynamics is None:
+        raise SpecError(
+            f"{scenario.source}: --dynamics (run.dynamics): mechanism {scenario.mechanism.name!r}"
+            " has no 'dynamics' block and the scenario no 'payload' block; give one of them"
+        )
 
 
 def track(
@@ -78,6 +144,7 @@ def track(
         typer.Option("--max-error", help="Exit 1 when max |eta| after the transient exceeds X."),
     ] = None,
     fmt: Format = "table",
+    trajectory: Trajectory = "csv",
     quiet: Annotated[bool, quiet_option()] = False,
     verbose: Annotated[
         bool, verbose_option("Also print the settings and each singular point's note.")
@@ -85,14 +152,35 @@ def track(
     plot: PlotOption = False,
     plot_format: PlotFormatOption = "png",
     sets: SetOption = None,
+    dynamics: Annotated[
+        bool, typer.Option("--dynamics", help="Also compute the motor torques (run.dynamics).")
+    ] = False,
+    max_torque: Annotated[
+        str,
+        typer.Option(
+            "--max-torque",
+            help="Exit 1 when an actuator's |tau| exceeds X (one number, or one per actuator"
+            " like [5,5]); implies --dynamics.",
+        ),
+    ] = None,
 ) -> None:
     """Simulate SC tracking (paper eq. 19) and write the trajectory.
 
-    Writes trajectory.csv and summary.json under --out (with --plot, also the figures);
-    prints the run's figures and the singular points passed (-f csv: those as CSV)."""
-    from sccli.api import run_track
-    from sccli.report.figures_track import plot_track
-    from sccli.report.trajectory import passages_sheet, track_line, track_tables, write_track
+    Writes trajectory.csv (or .npz) and summary.json under --out (with --plot, also the
+    figures), the samples as the run goes; prints the run's figures and the singular points
+    passed (-f csv: those as CSV)."""
+    from sccli.api import Tracking, stream_track
+    from sccli.motion.integrate import STREAMED
+    from sccli.motion.samples import Collect
+    from sccli.motion.track import TrackResult, branching
+    from sccli.report import torques as tor
+    from sccli.report.trajectory import (
+        TRAJECTORY_FORMATS,
+        passages_sheet,
+        track_line,
+        track_tables,
+        write_track,
+    )
 
     with user_errors():
         check_format(fmt)
@@ -103,17 +191,58 @@ def track(
             scenario, sets, duration=duration, b=b, gain=gain, rate=rate, integrator=integrator
         )
         run = sc_.track_settings
-        folder = output_dir(out_dir or default_folder(sc_.name), files=TRACK_FILES)
+        limits = torque_limits(max_torque, sc_.mechanism.n)
+        dynamics = dynamics or run.dynamics or limits is not None
+        if dynamics:
+            check_dynamics(sc_)
+        if trajectory not in TRAJECTORY_FORMATS:
+            raise SpecError(f"--trajectory: expected csv or npz, got {trajectory!r}")
+        whole = {"--plot": plot, "--dynamics": dynamics, "run.branch": branching(run),
+                 f"the {run.integrator} integrator": run.integrator not in STREAMED}  # fmt: skip
+        if any(whole.values()):
+            why = next(k for k, v in whole.items() if v)
+            check_memory(run, sc_.mechanism.n, why, copies=2 if plot or dynamics else 1)
+        files = (TRAJECTORY_FORMATS[trajectory].name, "summary.json")
+        folder = output_dir(out_dir or default_folder(sc_.name), files=files)
+    # the figures, the torques and the branch passages' summaries need every sample (the
+    # torques are written with them, after the run); other runs stream
+    keep = Collect() if plot or dynamics or branching(run) else None
+    torques = None
     with LazyProgress(f"tracking {sc_.name}", after="finding the singular points") as progress:
-        tracking = run_track(sc_, progress)
-        result, summary = tracking.result, tracking.to_dict()
         try:
-            progress.stage(f"writing {folder / 'trajectory.csv'}")
-            paths = write_track(folder, result, summary)
+            extra = tor.torque_columns(sc_.mechanism.n) if dynamics else ()
+            writer = TRAJECTORY_FORMATS[trajectory](folder, sc_.mechanism.n, extra)
+            try:
+                sink = keep if dynamics else writer if keep is None else Tee(writer, keep)
+                tracking = stream_track(sc_, sink, progress)
+                result = tracking.result
+                if keep is not None:
+                    result = TrackResult.join(result, keep.samples())
+                    tracking = Tracking(tracking.scenario, tracking.settings, result)
+                summary = tracking.to_dict()
+                if dynamics:
+                    progress.stage("computing the motor torques")
+                    torques, verdicts, summary["dynamics"] = tor.compute(
+                        sc_, run, result, sc_.tolerances[0]
+                    )
+                    writer.write(result, tor.torque_data(torques))
+                progress.stage(f"writing {folder / writer.name}")
+                paths = write_track(folder, writer, summary)
+            except BaseException:
+                writer.discard()
+                raise
             if plot:
+                from sccli.report.figures_track import plot_track
+
                 progress.stage(f"drawing the figures into {folder}")
                 paths += [f.path for f in plot_track(sc_.mechanism, sc_.path, result, folder,
                                                      plot_format).values()]  # fmt: skip
+                if torques is not None:
+                    from sccli.report.figures_torque import plot_torques
+
+                    made = plot_torques(sc_.mechanism, sc_.path, result, torques, verdicts,
+                                        folder / f"torques.{plot_format}", plot_format)  # fmt: skip
+                    paths.append(made.path)
         except OSError as e:
             progress.close()
             fail(EXIT_COMPUTE, f"cannot write to {folder}: {e.strerror or e}")
@@ -125,10 +254,16 @@ def track(
         out.print(track_line(summary), markup=False)
     else:
         out.print(track_tables(summary, out.width, verbose))
+        if torques is not None:
+            out.print(tor.torque_table(summary["dynamics"]))
+            if summary["dynamics"]["events"]:
+                out.print(tor.verdict_table(summary["dynamics"]))
     if not quiet:
         wrote(paths)
     if not result.success:
         fail(EXIT_COMPUTE, f"tracking {result.status}: {result.message}")
+    if limits is not None and (why := tor.over_limit(summary["dynamics"], limits)):
+        fail(EXIT_CHECK, why)
     if max_error is not None:
         after = result.max_eta_after_transient
         if after is None:
@@ -179,6 +314,7 @@ def compare(
     with user_errors():
         check_format(fmt)
         sc_ = _load(scenario, sets, duration=duration, gain=gain, rate=rate, integrator=integrator)
+        check_memory(sc_.track_settings, sc_.mechanism.n, "scp compare", copies=3)
         limits = compare_limits(
             sc_, "--", joint_speed_limit=joint_speed_limit, path_tol=path_tol, damping=damping,
             damping_region=damping_region, ramp=ramp,

@@ -18,7 +18,8 @@ samples it at the control rate, finds the singular points passed
 from __future__ import annotations
 
 import contextlib
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
+from functools import cached_property
 
 import numpy as np
 
@@ -27,15 +28,68 @@ from sccli.core.text import vector
 from sccli.curve.events import polish_type_b
 from sccli.curve.trace import Curve
 from sccli.kernels.batched import profile_values
-from sccli.kernels.integrate import compiled_rk4
+from sccli.kernels.integrate import compiled_rk4, compiled_rk4_chunks
 from sccli.motion.controller import sc_field, sc_rate
-from sccli.motion.integrate import INTEGRATORS
+from sccli.motion.integrate import CHUNK, CHUNKED, INTEGRATORS, Integration, in_chunks, steps
 from sccli.motion.kernels import point_kernel
-from sccli.motion.passages import Passage, find_passages
+from sccli.motion.passages import Passage, finish, raw_passages
+from sccli.motion.samples import Collect, Return, RunStats, Samples, wrapped
+
+__all__ = [
+    "Return",
+    "TrackResult",
+    "TrackRun",
+    "closest_return",
+    "track",
+    "track_stream",
+    "wrapped",
+]
+
+
+class _Figures:
+    """The summary figures of a run, from its :class:`RunStats` ``stats``."""
+
+    @property
+    def success(self) -> bool:
+        """The run finished: its duration is over, or it reached the end of the path."""
+        return self.status in ("completed", "path_end")
+
+    @property
+    def max_eta(self) -> float:
+        return self.stats.max_eta
+
+    @property
+    def max_eta_after_transient(self) -> float | None:
+        """Max ``|eta|`` for ``t >= transient``; None if the run ended before (see
+        :attr:`after_transient_reason`)."""
+        return self.stats.max_eta_after_transient
+
+    @property
+    def after_transient_reason(self) -> str:
+        """Why :attr:`max_eta_after_transient` is None (empty when it is a number)."""
+        if self.stats.t_end >= self.transient:
+            return ""
+        return (
+            f"the run ended at t = {self.stats.t_end:.4g} s ({self.status}), before the"
+            f" {self.transient:g} s transient was over"
+        )
+
+    @property
+    def final_eta(self) -> float:
+        return self.stats.final_eta
+
+    @property
+    def max_joint_speed(self) -> float:
+        """Max ``|thetadot_i|`` over samples and chains (rad/s for rotary actuators)."""
+        return self.stats.max_joint_speed
+
+    def closest_return(self) -> Return:
+        """The closest return to the start after the transient (:meth:`RunStats.closest_return`)."""
+        return self.stats.closest_return()
 
 
 @dataclass(frozen=True)
-class TrackResult:
+class TrackResult(_Figures):
     """A sampled tracking run (SC or a baseline).
 
     Attributes
@@ -79,48 +133,46 @@ class TrackResult:
     periods: np.ndarray | None = None
     stall: StallPoint | None = None
 
-    @property
-    def success(self) -> bool:
-        """The run finished: its duration is over, or it reached the end of the path."""
-        return self.status in ("completed", "path_end")
+    @classmethod
+    def join(cls, run: TrackRun, got: Samples) -> TrackResult:
+        """The result of a streamed ``run`` whose samples ``got`` were kept."""
+        return cls(run.method, got.t, got.q, got.qdot, got.eta, got.nu, got.b, run.status,
+                   run.message, run.events, run.transient, run.extra, periods=run.periods,
+                   stall=run.stall)  # fmt: skip
+
+    @cached_property
+    def stats(self) -> RunStats:
+        """The run's summary figures (the same as a streamed run gathers)."""
+        stats = RunStats(self.transient, self.periods)
+        stats.update(self.t, self.q, self.qdot, self.eta)
+        return stats
 
     @property
     def eta_norm(self) -> np.ndarray:
         return np.linalg.norm(self.eta, axis=1)
 
-    @property
-    def max_eta(self) -> float:
-        return float(self.eta_norm.max())
 
-    @property
-    def max_eta_after_transient(self) -> float | None:
-        """Max ``|eta|`` for ``t >= transient``; None if the run ended before (see
-        :attr:`after_transient_reason`)."""
-        after = self.t >= self.transient
-        return float(self.eta_norm[after].max()) if after.any() else None
+@dataclass(frozen=True)
+class TrackRun(_Figures):
+    """A run streamed to a sink (:func:`track_stream`): everything but the samples.
 
-    @property
-    def after_transient_reason(self) -> str:
-        """Why :attr:`max_eta_after_transient` is None (empty when it is a number)."""
-        if self.t[-1] >= self.transient:
-            return ""
-        return (
-            f"the run ended at t = {self.t[-1]:.4g} s ({self.status}), before the"
-            f" {self.transient:g} s transient was over"
-        )
+    Attributes
+    ----------
+    method, status, message, events, transient, periods, stall
+        As :class:`TrackResult`.
+    stats : RunStats
+        The summary figures, gathered chunk by chunk.
+    """
 
-    @property
-    def final_eta(self) -> float:
-        return float(self.eta_norm[-1])
-
-    @property
-    def max_joint_speed(self) -> float:
-        """Max ``|thetadot_i|`` over samples and chains (rad/s for rotary actuators)."""
-        return float(np.abs(self.qdot[:, 1:]).max())
-
-    def closest_return(self) -> Return:
-        """The closest return to the start after the transient (:func:`closest_return`)."""
-        return closest_return(self.t, self.q, self.transient, self.periods)
+    method: str
+    status: str
+    message: str
+    events: list[Passage]
+    transient: float
+    stats: RunStats
+    periods: np.ndarray | None = None
+    stall: StallPoint | None = None
+    extra: dict = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -144,56 +196,13 @@ class StallPoint:
         }
 
 
-@dataclass(frozen=True)
-class Return:
-    """The closest return of a run to its start: ``t`` and ``distance``, or both None and
-    ``reason`` saying why there is none."""
-
-    t: float | None
-    distance: float | None
-    reason: str = ""
-
-    def to_dict(self) -> dict:
-        if self.t is None:
-            return {"t": None, "distance": None, "reason": self.reason}
-        return {"t": self.t, "distance": self.distance}
-
-
-def wrapped(dq: np.ndarray, periods: np.ndarray | None) -> np.ndarray:
-    """Differences ``dq`` (shape ``(..., n+1)``) with each periodic coordinate taken modulo
-    its period into ``[-P/2, P/2)``."""
-    if periods is None:
-        return dq
-    per = np.asarray(periods, dtype=float)
-    finite = np.isfinite(per)
-    out = np.array(dq, dtype=float)
-    out[..., finite] -= per[finite] * np.round(out[..., finite] / per[finite])
-    return out
-
-
 def closest_return(t, q, transient: float, periods=None) -> Return:
-    """The closest approach of ``q(t)`` to ``q(0)`` after ``transient``.
-
-    Distances are Euclidean in ``(s, theta)`` with periodic coordinates (angles of rotary
-    actuators, ``s`` on a closed path) compared modulo their period. A return is an interior
-    local minimum of the distance after the transient; of several the smallest. A distance
-    smallest at the edge of the window (the run moves away for good, or was still
-    approaching when it ended) is no return.
-    """
-    after = np.flatnonzero(t >= transient)
-    if not len(after):
-        return Return(None, None, f"the run ended at t = {t[-1]:.4g} s, before the transient")
-    dist = np.linalg.norm(wrapped(q[after] - q[0], periods), axis=1)
-    inner = np.flatnonzero((dist[1:-1] < dist[:-2]) & (dist[1:-1] <= dist[2:])) + 1
-    if not len(inner):
-        return Return(
-            None,
-            None,
-            f"no return: after t = {t[after[0]]:.4g} s the distance to the start has no"
-            " local minimum (the run does not come back towards its start)",
-        )
-    k = int(inner[np.argmin(dist[inner])])
-    return Return(float(t[after[k]]), float(dist[k]))
+    """The closest approach of ``q(t)`` to ``q(0)`` after ``transient``
+    (:meth:`RunStats.closest_return` of the samples ``t``, ``q``)."""
+    q = np.asarray(q, dtype=float)
+    stats = RunStats(transient, periods)
+    stats.update(np.asarray(t, dtype=float), q, np.zeros_like(q), np.zeros((len(q), 1)))
+    return stats.closest_return()
 
 
 def periods_of(mechanism, path) -> np.ndarray:
@@ -222,58 +231,154 @@ def track(mechanism, path, q0, run, tol=sc.TOL, near_tol=sc.NEAR_TOL, progress=N
     Returns
     -------
     TrackResult
+        The whole run in memory (:func:`memory_estimate`); :func:`track_stream` hands the
+        samples to a sink instead.
     """
-    kernel = point_kernel(mechanism, path, fast)  # also what a branch passage resumes with
+    keep = Collect()
+    done = track_stream(mechanism, path, q0, run, keep, tol, near_tol, progress, fast)
+    return TrackResult.join(done, keep.samples())
+
+
+def track_stream(
+    mechanism, path, q0, run, sink, tol=sc.TOL, near_tol=sc.NEAR_TOL, progress=None, fast=True,
+    chunk=CHUNK,
+) -> TrackRun:  # fmt: skip
+    """:func:`track` in bounded memory: the samples go to ``sink.write(Samples)`` chunk by
+    chunk (``chunk`` samples, see :mod:`sccli.motion.samples`); events and summary figures
+    are gathered as they go.
+
+    Each sample is linearized and measured once (the stall test, the recorded rates and the
+    passages share it), except two samples per chunk that overlap the previous chunk so that
+    a passage between chunks is found.
+
+    Returns
+    -------
+    TrackRun
+    """
+    kernel = point_kernel(mechanism, path, fast)
+    f = sc_field(kernel, run.b, run.gain, run.normalize, mechanism.diagonal)
+    branch = _branch_run(mechanism, path, q0, run, kernel, f, progress, tol, chunk, fast)
+    if branch is not None:
+        chunks = branch.chunks
+    else:  # the compiled RK4 where it covers the mechanism and wins, else the float loop
+        stop = _range_stop(path)
+        chunks = (
+            compiled_rk4_chunks(mechanism, path, q0, run, stop, progress, chunk) if fast else None
+        )
+        if chunks is None:
+            chunks = CHUNKED[run.integrator](
+                f, q0, run.duration, run.rate, stop, progress, chunk=chunk, rtol=run.rtol,
+                atol=run.atol,
+            )  # fmt: skip
+    periods = periods_of(mechanism, path)
+    stats, found, tail = RunStats(run.transient, periods), [], None
+    stall, nu_max, last = None, 0.0, None
+    for t, q in chunks:
+        if tail is not None:  # the last two samples of the previous chunk, then this one's
+            t, q = np.concatenate([tail.t, t]), np.concatenate([tail.q, q])
+        old = 0 if tail is None else len(tail.t)
+        lin = sc.linearize(mechanism, path, q)
+        m = sc.measures(lin)
+        low = np.flatnonzero(m.nu[old:] < tol)
+        if len(low):  # reached a Type B point: the trajectory ends there
+            stall = old + int(low[0])
+            cut = slice(0, stall + 1)
+            t, q, lin, m = t[cut], q[cut], _take(lin, cut), _cut(m, cut)
+        b = profile_values(run.b, t[old:])
+        if b is None:
+            b = np.array([run.b(float(x)) for x in t[old:]])
+        if branch is not None:  # b's sign after each branch passage
+            b = b * branch.sign[stats.samples : stats.samples + len(b)]
+        new = slice(old, None)
+        qdot = _record_rate(_take(lin, new), b, run.gain, run.normalize)
+        if tail is not None:
+            qdot = np.concatenate([tail.qdot, qdot])
+        nu = lin.nu()
+        samples = Samples(t[new], q[new], qdot[new], lin.eta[new], nu[new], b)
+        sink.write(samples)
+        stats.update(samples.t, samples.q, samples.qdot, samples.eta)
+        nu_max = max(nu_max, float(np.linalg.norm(nu[new], axis=-1).max()))
+        found += raw_passages(mechanism, path, t, q, qdot, tol, near_tol, lin, m, max(old - 1, 0))
+        tail, last = Samples(t[-2:], q[-2:], qdot[-2:], None, None, None), _take(lin, -1)
+        if stall is not None:
+            break
+    # "stopped" is the s_range stop: the path ends there, which ends the run normally
+    status = {"completed": "completed", "stopped": "path_end"}.get(chunks.status, "failed")
+    message = chunks.message + (FAILED_HINT if status == "failed" else "")
+    if branch is not None and branch.end is not None:
+        status, message = branch.end
+    if stall is None and float(np.linalg.norm(last.nu())) < STALL_RATIO * nu_max:
+        # the run ends slowing down towards a Type B point it approaches without reaching
+        end = sc.classify_point(last, tol, near_tol)
+        stall = -1 if end.kind in ("S3", "S4") else None
+    located = None
+    if stall is not None:
+        located = stall_point(mechanism, path, last.q, tol, near_tol)
+        status = "stalled"
+        p = located.point
+        note = "" if branch is None else branch.note
+        message = (
+            f"stalled at a Type B point ({p.label}, chains {list(p.chains)}) at"
+            f" s = {located.q[0]:.6g}, theta = {vector(located.q[1:])}, approached by"
+            f" t = {stats.t_end:.6g} s: nu -> 0, qdot = b nu has a stationary point"
+        ) + (f"; {note}" if note else "")
+    events = finish(found, stats.t_end - stats.t_first, near_tol)
+    extra = {}
+    if branch is not None and branch.passages:
+        # a branch passage is one step, not motion: what interpolation sees inside it (an S1
+        # where a chain's mode flips across the step) is the passage itself
+        steps_ = [(p.t, p.t + 1.0 / run.rate) for p in branch.passages]
+        events = [e for e in events if not any(a < e.t < b for a, b in steps_)]
+        extra = {"branch_passages": branch.passages}
+    return TrackRun("SC", status, message, events, run.transient, stats, periods, located, extra)
+
+
+@dataclass(frozen=True)
+class _Branched:
+    """A run through Type B points onto chosen branches (``run.branch``), held whole:
+    its samples as :class:`~sccli.motion.integrate.Chunks`, the sign of ``b`` at each sample,
+    the passages, and the ``(status, message)`` the passages end the run with (or None)."""
+
+    chunks: object
+    sign: np.ndarray
+    passages: list
+    note: str
+    end: tuple | None
+
+
+def branching(run) -> bool:
+    """The run passes Type B points onto chosen branches (``run.branch`` other than stall):
+    its samples are held in memory (:func:`sccli.branches.passage.pass_branches`)."""
+    return any(c != "stall" for c in getattr(run, "branch", ("stall",)))
+
+
+def _branch_run(mechanism, path, q0, run, kernel, f, progress, tol, chunk, fast=True):
+    """The whole run with its branch passages (:func:`branching`, a :class:`_Branched`), or
+    None when it has none. A passage resumes with the float kernel after a compiled run."""
+    if not branching(run):
+        return None
+    from sccli.branches.passage import pass_branches
+
     integrate = INTEGRATORS[run.integrator]
     sol = compiled_rk4(mechanism, path, q0, run, _range_stop(path), progress) if fast else None
     if sol is None:
-        f = sc_field(kernel, run.b, run.gain, run.normalize, mechanism.diagonal)
         sol = integrate(
-            f, q0, run.duration, run.rate, _range_stop(path), progress, rtol=run.rtol, atol=run.atol
-        )
-    # "stopped" is the s_range stop: the path ends there, which ends the run normally
-    status = {"completed": "completed", "stopped": "path_end"}.get(sol.status, "failed")
-    t, q, message = sol.t, sol.q, sol.message
-    if status == "failed":
-        message += FAILED_HINT
-    sign, passages, note = np.ones(len(t)), [], ""
-    if any(c != "stall" for c in getattr(run, "branch", ("stall",))):
-        from sccli.branches.passage import pass_branches
+            f, q0, run.duration, run.rate, _range_stop(path), progress, rtol=run.rtol,
+            atol=run.atol,
+        )  # fmt: skip
+    resume = _resumer(kernel, path, run, integrate, mechanism.diagonal)
+    t, q, sign, end, text, passages, note = pass_branches(mechanism, path, run, sol.t, sol.q,
+                                                          resume, tol)  # fmt: skip
+    whole = Integration(t, q, sol.status, sol.message)
+    return _Branched(in_chunks(whole, chunk), sign, passages, note,
+                     None if end is None else (end, text))  # fmt: skip
 
-        resume = _resumer(kernel, path, run, integrate, mechanism.diagonal)
-        t, q, sign, end, text, passages, note = pass_branches(mechanism, path, run, t, q, resume,
-                                                              tol)  # fmt: skip
-        if end is not None:
-            status, message = end, text
-    lin = sc.linearize(mechanism, path, q)
-    k = _stall(lin, tol, near_tol)
-    stall = None
-    if k is not None:
-        t, q, sign = t[: k + 1], q[: k + 1], sign[: k + 1]
-        lin = sc.linearize(mechanism, path, q)
-        stall = stall_point(mechanism, path, q[-1], tol, near_tol)
-        status = "stalled"
-        p = stall.point
-        message = (
-            f"stalled at a Type B point ({p.label}, chains {list(p.chains)}) at"
-            f" s = {stall.q[0]:.6g}, theta = {vector(stall.q[1:])}, approached by"
-            f" t = {t[-1]:.6g} s: nu -> 0, qdot = b nu has a stationary point"
-        ) + (f"; {note}" if note else "")
-    b = profile_values(run.b, t)
-    if b is None:
-        b = np.array([run.b(float(x)) for x in t])
-    b = b * sign
-    qdot = _record_rate(lin, b, run.gain, run.normalize)
-    events = find_passages(mechanism, path, t, q, qdot, tol, near_tol)
-    if passages:  # a branch passage is one step, not motion: what interpolation sees inside
-        # it (an S1 where a chain's mode flips across the step) is the passage itself
-        steps = [(p.t, p.t + 1.0 / run.rate) for p in passages]
-        events = [e for e in events if not any(a < e.t < b for a, b in steps)]
-    extra = {"branch_passages": passages} if passages else {}
-    return TrackResult(
-        "SC", t, q, qdot, lin.eta, lin.nu(), b, status, message, events, run.transient,
-        extra, periods=periods_of(mechanism, path), stall=stall,
-    )  # fmt: skip
+
+def memory_estimate(run, n: int) -> int:
+    """Bytes a run of ``n`` chains needs when its samples are kept in memory (:func:`track`,
+    ``scp compare``, figures): the arrays of :class:`TrackResult` and their chunks, joined."""
+    samples = steps(run.duration, run.rate)[0] + 1
+    return 2 * samples * 8 * (2 + 3 * (n + 1) + n)
 
 
 def stall_point(mechanism, path, q_end, tol, near_tol) -> StallPoint:
@@ -315,25 +420,6 @@ FAILED_HINT = (
 STALL_RATIO = 1e-2
 
 
-def _stall(lin: sc.Linearization, tol: float, near_tol: float) -> int | None:
-    """Sample index where the run stalls at a Type B point, or None.
-
-    Stalled: the scale-free ``nu`` measure drops below ``tol`` (the point is reached), or
-    the run ends near a Type B point (classified S3/S4 with ``near_tol``) with ``|nu|``
-    below :data:`STALL_RATIO` of its largest value along the run: ``qdot = b nu`` decays
-    towards the stationary point, which the flow approaches without reaching it.
-    """
-    low = np.flatnonzero(sc.measures(lin).nu < tol)
-    if len(low):
-        return int(low[0])
-    norm = np.linalg.norm(lin.nu(), axis=-1)
-    if norm[-1] < STALL_RATIO * norm.max():
-        end = sc.classify_point(_take(lin, len(norm) - 1), tol, near_tol)
-        if end.kind in ("S3", "S4"):
-            return len(norm) - 1
-    return None
-
-
 def _record_rate(lin, b, gain, normalize) -> np.ndarray:
     """Eq. 19 at every sample (batched); NaN where ``nu = 0`` exactly."""
     try:
@@ -347,11 +433,19 @@ def _record_rate(lin, b, gain, normalize) -> np.ndarray:
         return out
 
 
-def _take(lin: sc.Linearization, k: int) -> sc.Linearization:
+def _take(lin: sc.Linearization, k) -> sc.Linearization:
+    """The linearization at sample(s) ``k`` (an index or a slice)."""
     return sc.Linearization(
         lin.q[k], lin.eta[k], lin.j_s[k], lin.d_theta[k], lin.d_pose[k], lin.tangent[k],
         lin.diagonal, lin.twist_weights, lin.actuator_scale,
     )  # fmt: skip
+
+
+def _cut(m: sc.Measures, k) -> sc.Measures:
+    """The measures at sample(s) ``k`` (an index or a slice); None fields stay None."""
+    return sc.Measures(
+        **{f.name: None if (v := getattr(m, f.name)) is None else v[k] for f in fields(m)}
+    )
 
 
 def _range_stop(path):

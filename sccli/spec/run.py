@@ -13,6 +13,7 @@ Format (every key optional)::
       transient: 3.0          # s: |eta| after this time is the tracking error
       rtol: 1.0e-10           # adaptive integrator only
       atol: 1.0e-12
+      dynamics: false         # also compute the motor torques (needs inertial data)
       branch: stall           # at a Type B point: stall, continue, switch, or a list with
                               # one choice per encounter, e.g. [switch, continue]
 """
@@ -63,6 +64,7 @@ class RunSettings:
     rtol: float
     atol: float
     branch: tuple = ("stall",)
+    dynamics: bool = False
 
     @property
     def step(self) -> float:
@@ -115,6 +117,7 @@ def run_settings(f: Field, n: int) -> RunSettings:
         transient=transient,
         rtol=get("rtol").positive(),
         atol=get("atol").positive(),
+        dynamics=get("dynamics").boolean(),
         branch=branch_plan(f.get("branch", "stall")),
     )
 

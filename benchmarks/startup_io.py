@@ -1,0 +1,136 @@
+"""Issue 12, start-up and long runs: the whole-process rows of the targets table.
+
+Every figure is the median wall time of fresh ``python -m sccli ...`` processes (the ``scp``
+entry point does the same imports), with the peak resident memory of the long runs (from
+``wait4``). ``--before DIR`` also runs each command with ``PYTHONPATH=DIR`` (a checkout of
+the code before the change, e.g. ``git archive main | tar -x -C DIR``), so before and after
+are measured side by side in one run on this shared, noisy machine (the two alternate).
+
+    python benchmarks/startup_io.py [--quick] [--before DIR]
+
+``rows()`` returns the rows as dicts ``what, now, target, measured`` for ``run_all.py``.
+"""
+
+from __future__ import annotations
+
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+
+#: The naive SC loop of ``track_baseline.py`` (numpy.linalg.pinv at every RK4 stage), as a
+#: whole process: imports, scenario, the loop, and the trajectory written with numpy.savetxt.
+NAIVE = f"""
+import sys
+sys.path.insert(0, {str(HERE)!r})
+import numpy as np
+from track_baseline import naive_track
+from sccli.spec import load_scenario
+s = load_scenario("five_bar_paper")
+q = naive_track(s.mechanism, s.path, s.q0, s.track_settings)
+np.savetxt(sys.argv[1], q, fmt="%.15g", delimiter=",")
+"""
+
+
+def process(args: list[str], before: str | None = None) -> tuple[float, float]:
+    """Wall seconds and peak resident MiB of one fresh process ``python ARGS``."""
+    env = dict(os.environ, COLUMNS="120")
+    if before is not None:
+        env["PYTHONPATH"] = before
+    t0 = time.perf_counter()
+    child = subprocess.Popen([sys.executable, *args], env=env, stdout=subprocess.DEVNULL,
+                             stderr=subprocess.DEVNULL)  # fmt: skip
+    _, status, usage = os.wait4(child.pid, 0)
+    wall = time.perf_counter() - t0
+    child.returncode = os.waitstatus_to_exitcode(status)
+    if child.returncode not in (0, 1):  # 1: a --max-error style check; anything else is a bug
+        raise RuntimeError(f"python {' '.join(args)} exited {child.returncode}")
+    return wall, usage.ru_maxrss / 1024
+
+
+def median_process(args, runs: int, before=None) -> tuple[float, float]:
+    """Median wall seconds and the largest peak MiB of ``runs`` fresh processes."""
+    got = [process(args, before) for _ in range(runs)]
+    return statistics.median(g[0] for g in got), max(g[1] for g in got)
+
+
+def scp(*args: str) -> list[str]:
+    return ["-m", "sccli", *args]
+
+
+def _s(x: float) -> str:
+    return f"{x:.3f} s" if x < 1 else f"{x:.2f} s"
+
+
+def _side(after: float, before: float | None, mib=None, mib_before=None) -> str:
+    """``after`` (and its peak MiB), with ``before`` beside it when measured."""
+    text = _s(after) + ("" if mib is None else f", {mib:.0f} MiB peak")
+    if before is not None:
+        text += f" (before: {_s(before)}"
+        text += "" if mib_before is None else f", {mib_before:.0f} MiB"
+        text += f"; {before / after:.1f}x)"
+    return text
+
+
+def _pair(args, runs, before):
+    """``(after, before)`` medians of ``median_process``; the before and after processes
+    alternate, so a change of the machine's load hits both alike."""
+    if not before:
+        return median_process(args, runs), (None, None)
+    got = [(process(args), process(args, before)) for _ in range(runs)]
+    after = statistics.median(g[0][0] for g in got), max(g[0][1] for g in got)
+    then = statistics.median(g[1][0] for g in got), max(g[1][1] for g in got)
+    return after, then
+
+
+def rows(quick: bool = False, before: str | None = None) -> list[dict]:
+    """The whole-process rows of issue 12's table (``quick``: fewer runs, shorter long runs)."""
+    runs = 3 if quick else 7
+    out = Path(tempfile.mkdtemp(prefix="sccli-bench-"))
+    floor = median_process(["-c", "pass"], runs)[0]
+    (help_, _), (help_before, _) = _pair(scp("--help"), runs, before)
+    (cls, _), (cls_before, _) = _pair(scp("classify", "five_bar_paper"), runs, before)
+    track = scp("track", "five_bar_paper", "--out", str(out / "t"))
+    (trk, _), (trk_before, _) = _pair(track, runs, before)
+    naive = median_process(["-c", NAIVE, str(out / "naive.csv")], max(1, runs // 2))[0]
+    result = [
+        {"what": "`scp --help`", "now": "0.27 s", "target": "<= 0.12 s",
+         "measured": _side(help_, help_before) + f"; bare `python -c pass` {_s(floor)}"},
+        {"what": "`scp classify five_bar_paper`, whole process", "now": "0.75 s",
+         "target": "<= 0.30 s", "measured": _side(cls, cls_before)},
+        {"what": "`scp track five_bar_paper`, whole process", "now": "1.16 s",
+         "target": "<= 0.40 s, and >= 12x faster than the naive numpy-pinv RK4 loop",
+         "measured": _side(trk, trk_before)
+         + f"; naive loop as a process {_s(naive)}: {naive / trk:.1f}x"},
+    ]  # fmt: skip
+    long_runs = [
+        ("five_bar_paper", "1400", "56 s, 956 MiB", "<= 4 s, <= 200 MiB peak"),
+        ("hexa_paper", "100", "11.5 s", "<= 2 s"),
+    ]
+    for name, duration, now, target in long_runs:
+        if quick:
+            duration = str(float(duration) / 10)
+        base = ["track", name, "--duration", duration, "--out", str(out / name)]
+        (wall, mib), (wall_b, mib_b) = _pair(scp(*base), 1, before)
+        npz = median_process(scp(*base, "--trajectory", "npz"), 1)
+        text = _side(wall, wall_b, mib, mib_b)
+        result.append({
+            "what": f"`scp track {name} --duration {duration}`", "now": now, "target": target,
+            "measured": f"{text}; --trajectory npz {_s(npz[0])}, {npz[1]:.0f} MiB peak",
+        })  # fmt: skip
+    return result
+
+
+def main(argv: list[str]) -> None:
+    before = argv[argv.index("--before") + 1] if "--before" in argv else None
+    for row in rows("--quick" in argv, before):
+        print(f"| {row['what']} | {row['now']} | {row['target']} | {row['measured']} |")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
