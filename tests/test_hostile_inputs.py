@@ -142,7 +142,10 @@ def test_adaptive_integrator_with_enormous_b_stops_with_exit_3():
 def test_bifurcation_example_with_enormous_b_stops_with_exit_3():
     o = cli(["track", EXAMPLES / "five_bar_bifurcation.yaml", "--set", "run.b=1e12",
              "--duration", "0.2"], expect=(3,))  # fmt: skip
-    assert "tracking failed" in o.stderr and "non-finite state" in o.stderr
+    # the float loop sees the state overflow; the compiled loop (when numba is loaded in the
+    # process, as after the kernel tests) meets the domain error one stage earlier
+    assert "tracking failed" in o.stderr
+    assert "non-finite state" in o.stderr or "math domain error" in o.stderr
 
 
 def test_a_spline_waypoint_angle_of_1e20_is_refused():
