@@ -28,7 +28,8 @@ import yaml
 
 ROOT = Path(__file__).resolve().parent.parent
 BUILTIN = sorted((ROOT / "sccli" / "scenarios").glob("*.yaml"))
-EXAMPLES = sorted((ROOT / "examples").glob("*.yaml"))
+#: Example scenarios (the ``sweep_*.yaml`` examples are sweep files, not scenarios).
+EXAMPLES = sorted(p for p in (ROOT / "examples").glob("*.yaml") if not p.name.startswith("sweep_"))
 #: Scenarios built on the planar five-bar (the only ones ``scp map`` draws, with 3-RRR).
 MAPPABLE = {"five_bar_paper", "rrr3_spline"}
 #: Short runs: the mutation is not about the run's length (unless it targets ``run``).

@@ -395,6 +395,22 @@ def platform_point(lin: Linearization, tol: float = TOL, near_tol: float = NEAR_
     return PointClass(PLATFORM, RELATION[PLATFORM], p >= tol, p, d.chains, values, direction)
 
 
+def point_fields(point: PointClass, q) -> dict:
+    """A classified point ``q = (s, theta)`` as output fields: kind, label, relation, near,
+    s, theta, chains, measure (and a platform singularity's :func:`platform_fields`)."""
+    return {
+        "kind": point.kind,
+        "label": point.label,
+        "relation": point.relation,
+        "near": point.near,
+        "s": float(q[0]),
+        "theta": [float(x) for x in q[1:]],
+        "chains": list(point.chains),
+        "measure": point.measure,
+        **platform_fields(point),
+    }
+
+
 def platform_fields(point: PointClass) -> dict:
     """The output fields only a platform singularity has: ``direction`` and ``along_path``."""
     if point.kind != PLATFORM:

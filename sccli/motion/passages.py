@@ -63,21 +63,12 @@ class Passage:
     theta = property(lambda self: self.q[1:], doc="Actuator coordinates at ``t``.")
 
     def to_dict(self) -> dict:
-        p = self.point
         return {
             "t": self.t,
-            "kind": p.kind,
-            "label": p.label,
-            "relation": p.relation,
-            "near": p.near,
-            "s": float(self.q[0]),
-            "theta": self.q[1:].tolist(),
+            **sc.point_fields(self.point, self.q),
             "sdot": float(self.qdot[0]),
             "thetadot": self.qdot[1:].tolist(),
-            "chains": list(p.chains),
-            "measure": p.measure,
             "note": self.note,
-            **sc.platform_fields(p),
         }
 
 

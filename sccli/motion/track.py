@@ -183,17 +183,7 @@ class StallPoint:
     point: sc.PointClass
 
     def to_dict(self) -> dict:
-        p = self.point
-        return {
-            "kind": p.kind,
-            "label": p.label,
-            "relation": p.relation,
-            "near": p.near,
-            "s": float(self.q[0]),
-            "theta": self.q[1:].tolist(),
-            "chains": list(p.chains),
-            "measure": p.measure,
-        }
+        return sc.point_fields(self.point, self.q)
 
 
 def closest_return(t, q, transient: float, periods=None) -> Return:
