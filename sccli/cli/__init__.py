@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import signal
+import warnings
 from typing import Annotated
 
 import typer
@@ -72,6 +73,9 @@ def main() -> None:
     # A SIGTERM (a CI timeout, `timeout`, kill) unwinds like Ctrl-C, so temporary output
     # files are removed instead of being left behind.
     signal.signal(signal.SIGTERM, _terminate)
+    # numpy's overflow and invalid-value warnings are noise to a user: a run that leaves the
+    # finite numbers ends failed (exit 3) and says where
+    warnings.simplefilter("ignore", RuntimeWarning)
     app(prog_name="scp")
 
 

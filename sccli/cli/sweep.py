@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from contextlib import ExitStack
 from pathlib import Path
@@ -145,6 +146,7 @@ def sweep(
         folder = output_dir(out_dir or Path("scp-out") / spec.name)
         job = _job(spec, probe, len(cases) + (LOCATE_WORK if locate else 0))
         checkpoint = stack.enter_context(_checkpoint(spec, job, folder, restart))
+        job = dataclasses.replace(job, kernels=checkpoint.kernels)  # a resume keeps its bits
     choice = engines.Choice(engine, scheduler, workers, chunk)
     with stack:
         started = time.perf_counter()
@@ -239,8 +241,8 @@ def _checkpoint(spec, job, folder, restart):
     from sccli.sweep.checkpoint import Checkpoint, fingerprint
 
     key = fingerprint(spec.document, list(spec.sets), spec.scenario, job.source.text,
-                      spec.run, job.kernels, __version__)  # fmt: skip
-    return Checkpoint(folder, key, spec.size, restart)
+                      spec.run, __version__)  # fmt: skip
+    return Checkpoint(folder, key, spec.size, restart, job.kernels)
 
 
 def _dry_run(spec, cases, scheduler, engine, workers):

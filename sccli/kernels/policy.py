@@ -48,13 +48,20 @@ def cached() -> bool:
 
 def use_compiled(numpy_seconds: float) -> bool:
     """Use the compiled path for work the numpy path would do in ``numpy_seconds``."""
+    if choice() == "auto" and available() and loaded():
+        return numpy_seconds > LOADED_COST
+    return pays(numpy_seconds)
+
+
+def pays(numpy_seconds: float) -> bool:
+    """Whether loading numba pays for ``numpy_seconds`` of work in a fresh process: the
+    choice of :func:`use_compiled` without regard to what this process has loaded, so that
+    every process of one job (a sweep's workers, a resumed run) makes the same choice."""
     mode = choice()
     if mode == "numpy" or not available():
         return False
     if mode == "numba":
         return True
-    if loaded():
-        return numpy_seconds > LOADED_COST
     return numpy_seconds > (LOAD_COST if cached() else COMPILE_COST)
 
 

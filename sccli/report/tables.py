@@ -31,11 +31,15 @@ def display_name(scenario: str, mechanism: str) -> str:
 def num(x, digits: int = 4) -> str:
     """A compact number: ``digits`` significant digits, ``0`` for zero, no ``-0``.
 
-    A missing value (NaN) shows as ``-``.
+    A missing value (NaN, or None: a null of the JSON) shows as ``-``.
 
     >>> num(-0.100432), num(-2.220446e-16), num(0.0), num(1523.7672), num(float("nan"))
     ('-0.1004', '-2.22e-16', '0', '1524', '-')
+    >>> num(None)
+    '-'
     """
+    if x is None:
+        return "-"
     x = float(x)
     if np.isnan(x):
         return "-"

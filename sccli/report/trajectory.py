@@ -246,8 +246,9 @@ SHORT = {"joint speed limit exceeded": "speed limit", "integration failure": "in
 def compare_sheet(data: dict) -> Sheet:
     """One row per method: speeds, errors, whether it passed the first S1, how it failed."""
     law, lim = data["time_law"], data["limits"]
+    speed = "none" if law["speed"] is None else f"{law['speed']:.4g}"  # the SC run blew up
     caption = (
-        f"baselines: constant path speed {law['speed']:.4g} (SC mean |sdot|), quintic ramp"
+        f"baselines: constant path speed {speed} (SC mean |sdot|), quintic ramp"
         f" {law['ramp']:g} s; joint speed limit {lim['joint_speed']:g}, path left when"
         f" |eta| > {lim['path_tol']:g}; DLS damping {lim['damping']:g}"
         f" below {lim['damping_region']:g}"
@@ -260,7 +261,7 @@ def compare_sheet(data: dict) -> Sheet:
     passed = "passed S1" if first is None else f"passed S1 (s = {first:.4g})"
     sheet = Sheet(f"{data['scenario']}: SC against resolved rate and DLS", [
         Column("method", justify="left"),
-        Column("max |thetadot|"),
+        Column("max |thetadot|", lambda x: num(x, 4)),
         Column("max |eta|", lambda x: num(x, 3)),
         Column("after transient", lambda x: "-" if x is None else num(x, 3)),
         Column(passed, lambda x: "yes" if x else "no", justify="center"),

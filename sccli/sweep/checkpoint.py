@@ -44,9 +44,14 @@ class Checkpoint:
         Discard the rows of an earlier run (of this sweep or another).
     """
 
-    def __init__(self, folder: Path, key: str, cases: int, restart: bool = False):
+    def __init__(self, folder: Path, key: str, cases: int, restart: bool = False,
+                 kernels: str = "numpy"):  # fmt: skip
         self.path = Path(folder) / NAME
         self.key, self.cases, self.restart = key, cases, restart
+        #: The kernels the rows were computed with: this run's choice for a new checkpoint,
+        #: the recorded one on resume (so that resumed rows keep the same bits wherever the
+        #: choice would fall now: numba already loaded, a warmer cache, another load).
+        self.kernels = kernels
         self.rows: dict[int, dict] = {}
         self.handle = None
 
@@ -82,6 +87,7 @@ class Checkpoint:
                     " scenario, --set or sccli version); give another --out, or --restart to"
                     " discard them"
                 )
+            self.kernels = header.get("kernels", self.kernels)
             for row in records[1:]:
                 index = row.get("case")
                 if isinstance(index, int) and 0 <= index < self.cases:
@@ -90,7 +96,8 @@ class Checkpoint:
                 self._truncate(sum(len(x) + 1 for x in lines[: len(records)]))
             return
         self._truncate(0)
-        head = {"schema": SCHEMA, "fingerprint": self.key, "cases": self.cases}
+        head = {"schema": SCHEMA, "fingerprint": self.key, "cases": self.cases,
+                "kernels": self.kernels}  # fmt: skip
         self._write([head])
 
     def _truncate(self, size: int) -> None:

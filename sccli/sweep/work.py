@@ -99,7 +99,7 @@ class Job:
 def kernel_mode(run: str, scenario, cases: int) -> str:
     """``numba`` when the whole sweep's work pays for the compiled kernels (or
     ``SCCLI_KERNELS=numba`` asks for them), else ``numpy``; ``scenario`` is one valid case."""
-    from sccli.kernels.policy import use_compiled
+    from sccli.kernels.policy import pays
 
     if scenario is None:
         return "numpy"
@@ -113,7 +113,7 @@ def kernel_mode(run: str, scenario, cases: int) -> str:
 
         settings = scenario.track_settings
         work = steps(settings.duration, settings.rate)[0] * scenario.mechanism.n * NUMPY_STEP_COST
-    return "numba" if use_compiled(work * cases) else "numpy"
+    return "numba" if pays(work * cases) else "numpy"
 
 
 @contextmanager
