@@ -20,7 +20,7 @@ import math
 
 import numpy as np
 
-from sccli.core.paths import ConstantOrientation, Line, LinePosition, PosePath
+from sccli.kernels.model import translation
 
 
 def planar_rotary_rod_on_line(mechanism, path):
@@ -68,7 +68,7 @@ def spatial_rotary_rod_translating(mechanism, path):
     ``s`` is ``(u, 0)``) and ``d_ii = -l_i u_i . (e_i x r_i)``. Returns None when the
     orientation changes along the path (the generic kernel is used then).
     """
-    direction = _translation(path)
+    direction = translation(path)
     if direction is None:
         return None
     legs = mechanism.legs
@@ -104,16 +104,6 @@ def spatial_rotary_rod_translating(mechanism, path):
         return eta, js, d
 
     return kernel
-
-
-def _translation(path):
-    """The unit direction of a straight path at constant orientation, else None."""
-    if isinstance(path, Line):
-        return path.direction
-    translating = isinstance(path, PosePath) and isinstance(path.position, LinePosition)
-    if translating and isinstance(path.orientation, ConstantOrientation):
-        return path.position.direction
-    return None
 
 
 def generic_kernel(mechanism, path):
