@@ -1,7 +1,7 @@
 """Issue 12, start-up and long runs: the whole-process rows of the targets table.
 
 Every figure is the median wall time of fresh ``python -m sccli ...`` processes (the ``scp``
-entry point does the same imports), with the peak resident memory of the long runs (from
+entry point does the same imports) on byte-compiled sources (:func:`byte_compile`), with the peak resident memory of the long runs (from
 ``wait4``). ``--before DIR`` also runs each command with ``PYTHONPATH=DIR`` (a checkout of
 the code before the change, e.g. ``git archive main | tar -x -C DIR``), so before and after
 are measured side by side in one run on this shared, noisy machine (the two alternate).
@@ -88,9 +88,22 @@ def _pair(args, runs, before):
     return after, then
 
 
+def byte_compile(folder: Path) -> None:
+    """Write the ``.pyc`` files of the package in ``folder``, as ``pip install .`` does for a
+    user's install. An editable install (``pip install -e``) under ``PYTHONDONTWRITEBYTECODE``
+    (set on these machines) never writes them, and every process then compiles some 60
+    modules from source: about 0.08 s that no installed ``scp`` pays."""
+    import compileall
+
+    compileall.compile_dir(str(folder), quiet=2)
+
+
 def rows(quick: bool = False, before: str | None = None) -> list[dict]:
     """The whole-process rows of issue 12's table (``quick``: fewer runs, shorter long runs)."""
     runs = 3 if quick else 7
+    byte_compile(HERE.parent / "sccli")
+    if before is not None:
+        byte_compile(Path(before))
     out = Path(tempfile.mkdtemp(prefix="sccli-bench-"))
     floor = median_process(["-c", "pass"], runs)[0]
     (help_, _), (help_before, _) = _pair(scp("--help"), runs, before)

@@ -130,7 +130,12 @@ def test_scp_scenarios_refuses_a_binary_file_naming_it():
 def test_names_with_unwritable_characters_are_refused(name, char):
     text = SCENARIO.replace("name: x", f'name: "{name}"')
     o = cli(["track", "case.yaml", "--duration", "0.2"], {"case.yaml": text})
-    assert "case.yaml: name: expected printable text" in o.stderr and char in o.stderr
+    assert o.code == 2
+    if "YAML syntax error" in o.stderr:  # libyaml refuses a lone surrogate escape itself
+        assert char == "lone surrogate" and "case.yaml:1:" in o.stderr
+        assert "invalid Unicode character" in o.stderr
+    else:
+        assert "case.yaml: name: expected printable text" in o.stderr and char in o.stderr
 
 
 def test_adaptive_integrator_with_enormous_b_stops_with_exit_3():

@@ -27,7 +27,12 @@ class YamlLimitError(SpecError):
     """A document over the nesting or size budget (refused before it is built)."""
 
 
-class _UniqueKeyLoader(yaml.SafeLoader):
+#: libyaml's parser when PyYAML was built with it (about 10x faster than the pure-Python one,
+#: which is the fallback; both raise the same marked errors).
+_SafeLoader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
+class _UniqueKeyLoader(_SafeLoader):
     """The safe loader, refusing a key given twice in one mapping (YAML keeps the last)."""
 
     def construct_mapping(self, node, deep=False):
@@ -100,6 +105,10 @@ def parse_yaml(text: str, source: str):
     except yaml.MarkedYAMLError as e:
         mark = e.problem_mark or e.context_mark
         where = f"{source}:{mark.line + 1}:{mark.column + 1}" if mark else source
+        if "maximum nesting depth" in str(e.problem):  # libyaml's own limit (1000 levels)
+            raise YamlLimitError(
+                f"{where}: lists or mappings nested deeper than {MAX_DEPTH} levels"
+            ) from None
         raise SpecError(f"{where}: YAML syntax error: {e.problem or e.context}") from None
     except yaml.YAMLError as e:
         raise SpecError(f"{source}: YAML error: {e}") from None
