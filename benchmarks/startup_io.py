@@ -1,10 +1,11 @@
 """Issue 12, start-up and long runs: the whole-process rows of the targets table.
 
 Every figure is the median wall time of fresh ``python -m sccli ...`` processes (the ``scp``
-entry point does the same imports) on byte-compiled sources (:func:`byte_compile`), with the peak resident memory of the long runs (from
-``wait4``). ``--before DIR`` also runs each command with ``PYTHONPATH=DIR`` (a checkout of
-the code before the change, e.g. ``git archive main | tar -x -C DIR``), so before and after
-are measured side by side in one run on this shared, noisy machine (the two alternate).
+entry point does the same imports) on byte-compiled sources (:func:`byte_compile`), with the
+peak resident memory of the long runs (from ``wait4``). ``--before DIR`` also runs each
+command with ``PYTHONPATH=DIR`` (a checkout of the code before the change, e.g. ``git archive
+main | tar -x -C DIR``), so before and after are measured side by side in one run on this
+shared, noisy machine (the two alternate).
 
     python benchmarks/startup_io.py [--quick] [--before DIR]
 
