@@ -74,6 +74,15 @@ class Chunks:
     def __iter__(self):
         return self._it
 
+    def stop(self, reason: str) -> None:
+        """The run ended at a ``stop`` callback's ``reason``."""
+        self.status, self.message = "stopped", reason
+
+    def fail(self, t: float, error: Exception | None = None) -> None:
+        """The integration failed at ``t``: on ``error``, or on a non-finite state."""
+        why = "non-finite state" if error is None else error
+        self.status, self.message = "failed", f"integration failed at t = {t:.6g} s: {why}"
+
 
 def rk4_chunks(f, q0, duration, rate, stop=None, progress=None, chunk=CHUNK, **_) -> Chunks:
     """Fixed-step classical RK4 as :func:`rk4`, its samples yielded in chunks of ``chunk``.
@@ -81,7 +90,8 @@ def rk4_chunks(f, q0, duration, rate, stop=None, progress=None, chunk=CHUNK, **_
     Yields ``(t, q)``: ``t`` shape ``(m,)``, ``q`` shape ``(m, n+1)``, consecutive and not
     overlapping (the first chunk starts with ``q0``). The samples are those of :func:`rk4`.
     """
-    return Chunks(_rk4_chunks, f, q0, duration, rate, stop, progress, chunk)
+    loop = UNROLLED.get(len(q0), _rk4_chunks) if hasattr(f, "unpacked") else _rk4_chunks
+    return Chunks(loop, f, q0, duration, rate, stop, progress, chunk)
 
 
 def _rk4_chunks(state, f, q0, duration, rate, stop, progress, chunk):
@@ -98,21 +108,20 @@ def _rk4_chunks(state, f, q0, duration, rate, stop, progress, chunk):
             if stop is not None:
                 reason = stop(t, q, k1)
                 if reason:
-                    state.status, state.message = "stopped", reason
+                    state.stop(reason)
                     break
             k2 = f(t + h2, [a + h2 * b for a, b in zip(q, k1, strict=False)])
             k3 = f(t + h2, [a + h2 * b for a, b in zip(q, k2, strict=False)])
             k4 = f(t + h, [a + h * b for a, b in zip(q, k3, strict=False)])
         except NUMERIC_ERRORS as e:
-            state.status, state.message = "failed", f"integration failed at t = {t:.6g} s: {e}"
+            state.fail(t, e)
             break
         q = [
             a + h6 * (b1 + 2.0 * (b2 + b3) + b4)
             for a, b1, b2, b3, b4 in zip(q, k1, k2, k3, k4, strict=False)
         ]
         if not isfinite(sum(q)):  # a NaN or inf anywhere makes the sum non-finite
-            state.status = "failed"
-            state.message = f"integration failed at t = {t + h:.6g} s: non-finite state"
+            state.fail(t + h)
             break
         out.append(q)
         if progress is not None and k % every == 0:
@@ -125,6 +134,58 @@ def _rk4_chunks(state, f, q0, duration, rate, stop, progress, chunk):
         progress(1.0)
     if out:
         yield h * np.arange(first, first + len(out)), np.array(out)
+
+
+def _rk4_chunks_3(state, f, q0, duration, rate, stop, progress, chunk):
+    """:func:`_rk4_chunks` for a state of three floats ``(s, a, b)`` (two chains) and an
+    unpacked field (:class:`sccli.motion.fused.UnpackedField`): the same stage arithmetic
+    element by element, without lists, so the samples are bit-identical. A stop with
+    ``bounds = (lo, hi)`` (the ``s_range`` stop of :mod:`sccli.motion.track`, which speaks
+    exactly when ``s`` leaves ``[lo, hi]``) is called only then."""
+    n_steps, h = steps(duration, rate)
+    h2, h6 = 0.5 * h, h / 6.0
+    field = f.unpacked
+    s, a, b = (float(x) for x in q0)
+    out, first = [(s, a, b)], 0
+    every = max(1, n_steps // 100)
+    isfinite = math.isfinite
+    lo, hi = getattr(stop, "bounds", (math.nan, math.nan))  # NaN: call it at every step
+    for k in range(n_steps):
+        t = k * h
+        try:
+            k1s, k1a, k1b = field(t, s, a, b)
+            if stop is not None and not lo <= s <= hi:
+                reason = stop(t, [s, a, b], [k1s, k1a, k1b])
+                if reason:
+                    state.stop(reason)
+                    break
+            k2s, k2a, k2b = field(t + h2, s + h2 * k1s, a + h2 * k1a, b + h2 * k1b)
+            k3s, k3a, k3b = field(t + h2, s + h2 * k2s, a + h2 * k2a, b + h2 * k2b)
+            k4s, k4a, k4b = field(t + h, s + h * k3s, a + h * k3a, b + h * k3b)
+        except NUMERIC_ERRORS as e:
+            state.fail(t, e)
+            break
+        s = s + h6 * (k1s + 2.0 * (k2s + k3s) + k4s)
+        a = a + h6 * (k1a + 2.0 * (k2a + k3a) + k4a)
+        b = b + h6 * (k1b + 2.0 * (k2b + k3b) + k4b)
+        if not isfinite(s + a + b):
+            state.fail(t + h)
+            break
+        out.append((s, a, b))
+        if progress is not None and k % every == 0:
+            progress(k / n_steps)
+        if len(out) == chunk:
+            yield h * np.arange(first, first + len(out)), np.array(out)
+            first += len(out)
+            out = []
+    if progress is not None:
+        progress(1.0)
+    if out:
+        yield h * np.arange(first, first + len(out)), np.array(out)
+
+
+#: RK4 loops unrolled for an unpacked field, by the length of the state.
+UNROLLED = {3: _rk4_chunks_3}
 
 
 def rk4(f, q0, duration, rate, stop=None, progress=None, **_) -> Integration:

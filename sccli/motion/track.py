@@ -29,9 +29,9 @@ from sccli.curve.events import polish_type_b
 from sccli.curve.trace import Curve
 from sccli.kernels.batched import profile_values
 from sccli.kernels.integrate import compiled_rk4, compiled_rk4_chunks
-from sccli.motion.controller import sc_field, sc_rate
+from sccli.motion.controller import sc_rate
+from sccli.motion.fused import closed_loop
 from sccli.motion.integrate import CHUNK, CHUNKED, INTEGRATORS, Integration, in_chunks, steps
-from sccli.motion.kernels import point_kernel
 from sccli.motion.passages import Passage, finish, raw_passages
 from sccli.motion.samples import Collect, Return, RunStats, Samples, wrapped
 
@@ -216,7 +216,8 @@ def track(mechanism, path, q0, run, tol=sc.TOL, near_tol=sc.NEAR_TOL, progress=N
     progress : callable(fraction) or None
     fast : bool
         Use the compiled RK4 of :mod:`sccli.kernels` where it covers the mechanism and wins,
-        else a float kernel from :data:`sccli.motion.kernels.KERNELS` when one fits.
+        else a fused field from :data:`sccli.motion.fused.FUSED` or a float kernel from
+        :data:`sccli.motion.kernels.KERNELS` when one fits.
 
     Returns
     -------
@@ -245,9 +246,8 @@ def track_stream(
     -------
     TrackRun
     """
-    kernel = point_kernel(mechanism, path, fast)
-    f = sc_field(kernel, run.b, run.gain, run.normalize, mechanism.diagonal)
-    branch = _branch_run(mechanism, path, q0, run, kernel, f, progress, tol, chunk, fast)
+    f = closed_loop(mechanism, path, run.b, run.gain, run.normalize, fast)
+    branch = _branch_run(mechanism, path, q0, run, f, progress, tol, chunk, fast)
     if branch is not None:
         chunks = branch.chunks
     else:  # the compiled RK4 where it covers the mechanism and wins, else the float loop
@@ -342,9 +342,9 @@ def branching(run) -> bool:
     return any(c != "stall" for c in getattr(run, "branch", ("stall",)))
 
 
-def _branch_run(mechanism, path, q0, run, kernel, f, progress, tol, chunk, fast=True):
+def _branch_run(mechanism, path, q0, run, f, progress, tol, chunk, fast=True):
     """The whole run with its branch passages (:func:`branching`, a :class:`_Branched`), or
-    None when it has none. A passage resumes with the float kernel after a compiled run."""
+    None when it has none. A passage resumes with the float field after a compiled run."""
     if not branching(run):
         return None
     from sccli.branches.passage import pass_branches
@@ -356,7 +356,7 @@ def _branch_run(mechanism, path, q0, run, kernel, f, progress, tol, chunk, fast=
             f, q0, run.duration, run.rate, _range_stop(path), progress, rtol=run.rtol,
             atol=run.atol,
         )  # fmt: skip
-    resume = _resumer(kernel, path, run, integrate, mechanism.diagonal)
+    resume = _resumer(mechanism, path, run, integrate, fast)
     t, q, sign, end, text, passages, note = pass_branches(mechanism, path, run, sol.t, sol.q,
                                                           resume, tol)  # fmt: skip
     whole = Integration(t, q, sol.status, sol.message)
@@ -381,7 +381,7 @@ def stall_point(mechanism, path, q_end, tol, near_tol) -> StallPoint:
     return StallPoint(q, sc.classify_point(sc.linearize(mechanism, path, q), tol, near_tol))
 
 
-def _resumer(kernel, path, run, integrate, diagonal):
+def _resumer(mechanism, path, run, integrate, fast):
     """``resume(q_start, t_start, factor)`` for :func:`sccli.branches.passage.pass_branches`:
     the same closed loop from ``q_start`` at ``t_start`` to the end, ``b`` times ``factor``."""
     from sccli.branches.passage import Shifted
@@ -390,7 +390,8 @@ def _resumer(kernel, path, run, integrate, diagonal):
         rest = run.duration - t_start
         if rest <= 0:
             return np.zeros(0), np.zeros((0, len(q_start))), "completed", "the run's end"
-        f = sc_field(kernel, Shifted(run.b, t_start, factor), run.gain, run.normalize, diagonal)
+        b = Shifted(run.b, t_start, factor)
+        f = closed_loop(mechanism, path, b, run.gain, run.normalize, fast)
         sol = integrate(f, q_start, rest, run.rate, _range_stop(path), None, rtol=run.rtol,
                         atol=run.atol)  # fmt: skip
         status = {"completed": "completed", "stopped": "path_end"}.get(sol.status, "failed")
