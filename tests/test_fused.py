@@ -110,3 +110,14 @@ def test_unrolled_loop_fails_as_the_generic_one_does():
         ref = INTEGRATORS["rk4"](lambda t, q, f=field: f(t, q), [0.0, 0.0, 0.0], 1.0, 10.0)
         assert mine.status == ref.status == "failed" and mine.message == ref.message
         assert reason in mine.message and np.array_equal(mine.q, ref.q)
+
+
+@settings(max_examples=50, deadline=None)
+@given(
+    st.sampled_from(PROFILES + [Quintic(1.5, 0.0, 2.0, 4.0), Quintic(1.0, 3.0, 0.0, 2.0, -1)]),
+    st.lists(st.floats(-1.0, 6.0), min_size=1, max_size=40),
+)
+def test_profile_values_are_its_calls_bit_for_bit(profile, times):
+    t = np.array(times + [0.0, profile.up, profile.duration] if hasattr(profile, "up") else times)
+    assert profile.values(t).tolist() == [profile(x) for x in t.tolist()]
+    assert profile.constant is None or all(profile(x) == profile.constant for x in times)

@@ -66,6 +66,7 @@ def planar_two_on_line(mechanism, path, profile, gain, normalize):
     ux, uy = (float(x) for x in path.direction)
     g1, g2 = (float(g) for g in gain)
     cos, sin, sqrt = math.cos, math.sin, math.sqrt
+    constant = getattr(profile, "constant", None)  # b does not depend on t: no call
 
     def unpacked(t, s, th1, th2):
         px, py = p0x + s * ux, p0y + s * uy
@@ -85,7 +86,7 @@ def planar_two_on_line(mechanism, path, profile, gain, normalize):
         cross = j2 * v1 - j1 * v2
         a1, a2 = a1 + j2 * cross, a2 - j1 * cross
         inv = 1.0 / nn
-        b = profile(t)
+        b = profile(t) if constant is None else constant
         if normalize:
             b = b / sqrt(nn)
         return b * nu0 - x0 * inv, b * nu1 - d1 * a1 * inv, b * nu2 - d2 * a2 * inv

@@ -2,7 +2,9 @@
 
 ``b`` sets the speed along the path-induced curve, ``nu`` its direction (eq. 8). A
 profile is a small frozen object with ``__call__(t) -> float`` that works on plain
-floats (it runs inside the integrator's inner loop) and ``describe()``.
+floats (it runs inside the integrator's inner loop), ``values(t)`` that gives the same
+numbers on an array of times (the recorded samples), ``constant`` (its value when it does
+not depend on ``t``, else None) and ``describe()``.
 
 New profiles register in :data:`PROFILES`; the scenario key ``run.b.profile`` picks one.
 """
@@ -10,6 +12,8 @@ New profiles register in :data:`PROFILES`; the scenario key ``run.b.profile`` pi
 from __future__ import annotations
 
 from dataclasses import dataclass
+
+import numpy as np
 
 
 def smoothstep5(x: float) -> float:
@@ -24,6 +28,13 @@ def smoothstep5(x: float) -> float:
     return x * x * x * (10.0 + x * (-15.0 + 6.0 * x))
 
 
+def smoothstep5_values(x: np.ndarray) -> np.ndarray:
+    """:func:`smoothstep5` at every element of ``x`` (the same operations, so the same bits)."""
+    inner = np.clip(x, 0.0, 1.0)
+    ramp = inner * inner * inner * (10.0 + inner * (-15.0 + 6.0 * inner))
+    return np.where(x <= 0.0, 0.0, np.where(x >= 1.0, 1.0, ramp))
+
+
 @dataclass(frozen=True)
 class Constant:
     """``b(t) = sign * value`` (the paper's five-bar run, section 6.1)."""
@@ -33,6 +44,13 @@ class Constant:
 
     def __call__(self, t: float) -> float:
         return self.sign * self.value
+
+    @property
+    def constant(self) -> float:
+        return self.sign * self.value
+
+    def values(self, t: np.ndarray) -> np.ndarray:
+        return np.full(np.shape(t), self.sign * self.value)
 
     def describe(self) -> str:
         return f"constant {self.sign * self.value:g}"
@@ -60,6 +78,19 @@ class Quintic:
             r = smoothstep5(t / self.up)
         if self.down > 0.0 and t > self.duration - self.down:
             r = min(r, smoothstep5((self.duration - t) / self.down))
+        return self.sign * self.value * r
+
+    constant = None
+
+    def values(self, t: np.ndarray) -> np.ndarray:
+        """``b`` at every time of ``t`` (shape ``(m,)``), as :meth:`__call__` computes it."""
+        t = np.asarray(t, dtype=float)
+        r = np.ones_like(t)
+        if self.up > 0.0:
+            r = np.where(t < self.up, smoothstep5_values(t / self.up), r)
+        if self.down > 0.0:
+            end = np.minimum(r, smoothstep5_values((self.duration - t) / self.down))
+            r = np.where(t > self.duration - self.down, end, r)
         return self.sign * self.value * r
 
     def describe(self) -> str:

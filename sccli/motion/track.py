@@ -274,9 +274,7 @@ def track_stream(
             stall = old + int(low[0])
             cut = slice(0, stall + 1)
             t, q, lin, m = t[cut], q[cut], _take(lin, cut), _cut(m, cut)
-        b = profile_values(run.b, t[old:])
-        if b is None:
-            b = np.array([run.b(float(x)) for x in t[old:]])
+        b = profile_samples(run.b, t[old:])
         if branch is not None:  # b's sign after each branch passage
             b = b * branch.sign[stats.samples : stats.samples + len(b)]
         new = slice(old, None)
@@ -409,6 +407,15 @@ FAILED_HINT = (
 
 #: A run ending with ``|nu|`` below this fraction of its largest value has slowed to a stop.
 STALL_RATIO = 1e-2
+
+
+def profile_samples(profile, t: np.ndarray) -> np.ndarray:
+    """``b`` at the sample times ``t``, shape ``(m,)``: compiled when the kernels are loaded,
+    else the profile's own ``values`` (the same arithmetic on arrays), else one call a time."""
+    b = profile_values(profile, t)
+    if b is None and hasattr(profile, "values"):
+        b = profile.values(t)
+    return np.array([profile(float(x)) for x in t]) if b is None else b
 
 
 def _record_rate(lin, b, gain, normalize) -> np.ndarray:
