@@ -11,20 +11,32 @@ Attributes not defined here are those of the wrapped low-level result (``result`
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
-from sccli.curve.classify import SCHEMA as CLASSIFY_SCHEMA
-from sccli.curve.classify import ClassifyResult
-from sccli.motion.compare import Comparison as LowComparison
-from sccli.motion.track import TrackResult
 from sccli.report.files import plain
-from sccli.spec import Scenario
-from sccli.spec.run import RunSettings
+
+if TYPE_CHECKING:  # a command loads only the layers it runs (start-up time)
+    from sccli.curve.classify import ClassifyResult
+    from sccli.motion.compare import Comparison as LowComparison
+    from sccli.motion.track import TrackResult
+    from sccli.spec import Scenario
+    from sccli.spec.run import RunSettings
 
 TRACK_SCHEMA = "sccli.track/1"
 COMPARE_SCHEMA = "sccli.compare/1"
 
-__all__ = ["CLASSIFY_SCHEMA", "COMPARE_SCHEMA", "TRACK_SCHEMA", "Classification", "Comparison",
+# CLASSIFY_SCHEMA comes from the module's __getattr__ (ruff does not see it)
+__all__ = ["CLASSIFY_SCHEMA", "COMPARE_SCHEMA", "TRACK_SCHEMA", "Classification", "Comparison",  # noqa: F822
            "Tracking"]  # fmt: skip
+
+
+def __getattr__(name: str):
+    """``CLASSIFY_SCHEMA``, from the classifier when it is asked for."""
+    if name == "CLASSIFY_SCHEMA":
+        from sccli.curve.classify import SCHEMA
+
+        return SCHEMA
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 class _Wrapped:

@@ -13,8 +13,9 @@ from rich.markup import escape
 
 from sccli.spec import SpecError
 
-out = Console(highlight=False)
-err = Console(stderr=True, highlight=False)
+# emoji=False: a ":name:" in a file name or message is printed as it is
+out = Console(highlight=False, emoji=False)
+err = Console(stderr=True, highlight=False, emoji=False)
 
 #: Exit codes (README "Exit codes").
 EXIT_OK, EXIT_CHECK, EXIT_USAGE, EXIT_COMPUTE = 0, 1, 2, 3

@@ -173,7 +173,6 @@ def track(
     from sccli.motion.integrate import STREAMED
     from sccli.motion.samples import Collect
     from sccli.motion.track import TrackResult, branching
-    from sccli.report import torques as tor
     from sccli.report.trajectory import (
         TRAJECTORY_FORMATS,
         passages_sheet,
@@ -194,6 +193,8 @@ def track(
         limits = torque_limits(max_torque, sc_.mechanism.n)
         dynamics = dynamics or run.dynamics or limits is not None
         if dynamics:
+            from sccli.report import torques as tor
+
             check_dynamics(sc_)
         if trajectory not in TRAJECTORY_FORMATS:
             raise SpecError(f"--trajectory: expected csv or npz, got {trajectory!r}")

@@ -25,8 +25,6 @@ import numpy as np
 
 from sccli.core import sc
 from sccli.core.text import vector
-from sccli.curve.events import polish_type_b
-from sccli.curve.trace import Curve
 from sccli.kernels.batched import profile_values
 from sccli.kernels.integrate import compiled_rk4, compiled_rk4_chunks
 from sccli.motion.controller import sc_rate
@@ -373,6 +371,9 @@ def stall_point(mechanism, path, q_end, tol, near_tol) -> StallPoint:
     """The Type B point a run stalled towards, located from its last sample ``q_end`` as
     ``classify`` locates one (:func:`sccli.curve.events.polish_type_b`) and classified at
     the located point; the last sample itself if the refinement does not converge."""
+    from sccli.curve.events import polish_type_b  # the curve tracer: only for a stalled run
+    from sccli.curve.trace import Curve
+
     curve = Curve(mechanism, path, q_end)
     u = polish_type_b(curve, curve.to_u(q_end), reach=0.1 * curve.length, iters=30)
     q = curve.to_q(u)

@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import shutil
 import tempfile
-import zipfile
 from pathlib import Path
 
 import numpy as np
@@ -101,6 +100,8 @@ class NpzTrajectory:
         self.rows += len(blocks["t"])
 
     def finish(self):
+        import zipfile
+
         self.file = Staged(self.folder / self.name, binary=True)
         with zipfile.ZipFile(self.file.handle, "w", zipfile.ZIP_STORED, allowZip64=True) as z:
             for name, part in self.parts.items():

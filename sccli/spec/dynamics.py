@@ -30,12 +30,16 @@ Scenario::
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
-from sccli.dynamics import model as lm
 from sccli.spec.fields import Field
 from sccli.spec.library import library_entry, library_path
 from sccli.spec.registry import defaults, keys
+
+if TYPE_CHECKING:  # imported where a block is built: most runs have none
+    from sccli.dynamics import model as lm
 
 _DYNAMICS = keys("dynamics")
 _BODY = keys("body")
@@ -57,6 +61,8 @@ def build_dynamics(block: Field | None, payload: Field | None, mechanism):
     """The :class:`~sccli.dynamics.model.LumpedModel`, or None when neither block is given."""
     if block is None and payload is None:
         return None
+    from sccli.dynamics import model as lm
+
     if not mechanism.diagonal or mechanism.kind not in MODELLED:
         where = block if block is not None else payload
         raise where.error(f"torques are not modelled for mechanism type {mechanism.kind!r}")
@@ -105,6 +111,8 @@ def _per_chain(f: Field, n: int, positive: bool = False) -> np.ndarray:
 
 
 def _body(f: Field, mechanism, allowed=_BODY) -> lm.Body:
+    from sccli.dynamics import model as lm
+
     f.mapping(allowed)
     dim = mechanism.legs.base.shape[1]
     mass = f.get("mass", 0.0).number()
@@ -142,6 +150,8 @@ def _inertia(f: Field, platform: str) -> np.ndarray:
 
 
 def _wrench(f: Field, mechanism) -> lm.ExternalWrench:
+    from sccli.dynamics import model as lm
+
     f.mapping(_WRENCH)
     platform = mechanism.platform
     dim = mechanism.legs.base.shape[1]

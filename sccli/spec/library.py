@@ -12,7 +12,6 @@ from pathlib import Path
 
 from sccli.mechanisms import Mechanism
 from sccli.spec.builders import build_planar_rotary_rod, build_prismatic, build_spatial_rotary_rod
-from sccli.spec.equations import build_equations
 from sccli.spec.fields import Field, SpecError
 from sccli.spec.yamlio import read_yaml
 
@@ -53,6 +52,14 @@ def build_mechanism(f: Field, name: str = "inline") -> Mechanism:
         return build_mechanism(Field(entry, f.value, library_path().name), f.value)
     kind = f.mapping()["type"].choice(sorted(MECHANISM_TYPES))
     return MECHANISM_TYPES[kind](f, name)
+
+
+def build_equations(f: Field, name: str) -> Mechanism:
+    """:func:`sccli.spec.equations.build_equations`, imported when a mechanism needs it (the
+    expression parser and the equation model are not loaded for the built-in leg models)."""
+    from sccli.spec.equations import build_equations as build
+
+    return build(f, name)
 
 
 #: Mechanism builders by the ``type`` used in mechanism entries.
