@@ -39,13 +39,15 @@ np.savetxt(sys.argv[1], q, fmt="%.15g", delimiter=",")
 
 
 def process(args: list[str], before: str | None = None) -> tuple[float, float]:
-    """Wall seconds and peak resident MiB of one fresh process ``python ARGS``."""
-    env = dict(os.environ, COLUMNS="120")
-    if before is not None:
-        env["PYTHONPATH"] = before
+    """Wall seconds and peak resident MiB of one fresh process ``python ARGS``.
+
+    The package comes from ``before`` or else from this checkout, through ``PYTHONPATH``; the
+    process runs in a neutral folder, because ``python -m`` and ``-c`` put the working folder
+    first on ``sys.path`` (run from a checkout, "before" would import the checkout's code)."""
+    env = dict(os.environ, COLUMNS="120", PYTHONPATH=before or str(HERE.parent))
     t0 = time.perf_counter()
     child = subprocess.Popen([sys.executable, *args], env=env, stdout=subprocess.DEVNULL,
-                             stderr=subprocess.DEVNULL)  # fmt: skip
+                             stderr=subprocess.DEVNULL, cwd=tempfile.gettempdir())  # fmt: skip
     _, status, usage = os.wait4(child.pid, 0)
     wall = time.perf_counter() - t0
     child.returncode = os.waitstatus_to_exitcode(status)
