@@ -10,7 +10,7 @@ import sys
 
 from timing import median_seconds  # noqa: E402
 
-from sccli.motion.controller import sc_field
+from sccli.motion.fused import UnpackedField, closed_loop
 from sccli.motion.integrate import rk4
 from sccli.motion.kernels import point_kernel
 from sccli.motion.track import track
@@ -20,12 +20,12 @@ from sccli.spec import load_scenario
 def main(name="five_bar_paper"):
     s = load_scenario(name)
     m, run = s.mechanism, s.track_settings
-    kernel = point_kernel(m, s.path)
-    field = sc_field(kernel, run.b, run.gain, run.normalize, m.diagonal)
+    field = closed_loop(m, s.path, run.b, run.gain, run.normalize)
     whole = median_seconds(lambda: track(m, s.path, s.q0, run))
     loop = median_seconds(lambda: rk4(field, s.q0, run.duration, run.rate))
     evals = 4 * round(run.duration * run.rate)
-    kind = kernel.__qualname__.split(".")[0]
+    fused = isinstance(field, UnpackedField)
+    kind = "fused field" if fused else point_kernel(m, s.path).__qualname__.split(".")[0]
     print(f"{name}: {run.duration:g} s at {run.rate:g} Hz RK4 ({kind})")
     print(f"  track(): {whole:.3f} s (median of 5);  RK4 loop alone: {loop:.3f} s")
     print(f"  {1e6 * loop / evals:.2f} us per evaluation of eq. 19 ({evals} evaluations)")

@@ -19,8 +19,8 @@ without division by any ``d_i`` (derived from ``J^T adj(J J^T) v / |nu|^2`` with
 It is exact at S1 (``d_k = 0``, ``nu != 0``). Two implementations of the same formulas:
 numpy, batched and general (:func:`min_norm`, :func:`sc_rate`) for recording and for
 full ``J_theta``; plain floats (:func:`min_norm_diagonal`, :func:`sc_rate_diagonal`) for
-the integrators' inner loop. Tests hold them to :func:`numpy.linalg.pinv` and to each
-other.
+the integrators' inner loop (:mod:`sccli.motion.fused` has the same arithmetic written out
+for small ``n``). Tests hold them to :func:`numpy.linalg.pinv` and to each other.
 """
 
 from __future__ import annotations

@@ -5,7 +5,9 @@ integrator returns an :class:`Integration` sampled at ``t_k = k h``, ``h = durat
 ``N = round(duration * rate)``:
 
 * ``rk4`` - classical fixed-step Runge-Kutta at the control rate: the discrete
-  controller a robot runs (error O(h^4)).
+  controller a robot runs (error O(h^4)). A field with an ``unpacked`` form
+  (:class:`sccli.motion.fused.UnpackedField`) of a state length in :data:`UNROLLED` is
+  stepped by a loop on separate floats instead of lists (the same samples, bit for bit).
 * ``adaptive`` - :func:`scipy.integrate.solve_ivp` (DOP853) with dense output, sampled
   at the same instants.
 

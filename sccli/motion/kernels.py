@@ -12,6 +12,7 @@ inner loop works on plain Python floats:
 
 A kernel returns ``(eta, j_s, d_theta)``: lists of ``n`` floats, and ``d_theta`` either
 the list of diagonal elements (``mechanism.diagonal``) or an ``(n, n)`` array.
+:mod:`sccli.motion.fused` fuses a kernel with eq. 19's rate where that pays (the five-bar).
 """
 
 from __future__ import annotations
