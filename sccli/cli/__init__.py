@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import gc
 import signal
 import warnings
 from typing import Annotated
@@ -76,7 +77,13 @@ def main() -> None:
     # numpy's overflow and invalid-value warnings are noise to a user: a run that leaves the
     # finite numbers ends failed (exit 3) and says where
     warnings.simplefilter("ignore", RuntimeWarning)
-    app(prog_name="scp")
+    try:
+        app(prog_name="scp")
+    finally:
+        # The command is over and its files are written and closed: what is still alive (the
+        # imported packages, mostly) is not scanned for reference cycles once more as the
+        # interpreter exits (0.03 s of a 0.4 s `scp track`). Cycles made later are collected.
+        gc.freeze()
 
 
 def _terminate(signum, frame):
