@@ -88,7 +88,7 @@ def test_compiled_point_equals_linearize(name, s_value, seed):
         ref = sc.linearize(s.mechanism, s.path, q)
         theirs = sc.measures(ref)
     eta, js, d = np.empty(m.n), np.empty(m.n), np.empty(m.n)
-    compiled.point(m.chains, m.u, s_value, theta, eta, js, d)
+    compiled.point(m.chains, m.u, q, eta, js, d)
     np.testing.assert_allclose(eta, ref.eta, rtol=0, atol=AGREE)
     np.testing.assert_allclose(js, ref.j_s, rtol=0, atol=AGREE)
     np.testing.assert_allclose(d, ref.d_theta, rtol=0, atol=AGREE)
@@ -210,6 +210,34 @@ def test_compiled_batches_equal_numpy(name, monkeypatch):
     np.testing.assert_array_equal(batched.profile_values(profile, t), [profile(x) for x in t])
 
 
+@pytest.mark.parametrize("name", sorted(TRANSLATING))
+def test_compiled_one_point_measures_equal_numpy(name, monkeypatch):
+    """The one-point compiled paths of the location loops (every measure in one call, the
+    platform measures, nu) equal numpy's, at 60 random points around each start."""
+    from sccli.kernels import batched
+
+    s = scenario(name)
+    rng = np.random.default_rng(11)
+    q = np.tile(s.q0, (60, 1))
+    q[:, 0] += np.linspace(-0.05, 0.05, 60)
+    q[:, 1:] += rng.uniform(-0.4, 0.4, (60, s.mechanism.n))
+    with numpy_only():
+        lins = [sc.linearize(s.mechanism, s.path, x) for x in q]
+        checked = 0
+        for lin in lins:
+            monkeypatch.setattr(batched, "loaded", lambda: False)
+            ref_m, ref_p, ref_nu = sc.measures(lin), sc.platform_measures(lin), lin.nu()
+            monkeypatch.setattr(batched, "loaded", lambda: True)
+            got_m, got_p, got_nu = sc.measures(lin), sc.platform_measures(lin), lin.nu()
+            for field in ("theta", "s_chain", "s", "nu", "p", "p_det"):
+                np.testing.assert_allclose(getattr(got_m, field), getattr(ref_m, field),
+                                           rtol=0, atol=AGREE)  # fmt: skip
+            np.testing.assert_allclose(got_p, ref_p, rtol=0, atol=AGREE)
+            np.testing.assert_array_equal(got_nu, ref_nu)  # the same products in one order
+            checked += np.ndim(got_m.s) == 0
+    assert checked == len(lins)
+
+
 def test_smallest_singular_value_of_the_scaled_jacobian_equals_lapacks():
     """``sigma_min([b | diag(a)])`` by the secular equation, against numpy's SVD, also at
     S3 (``a_k = b_k = 0``), S4 (two ``a_k = 0``), ties and widely spread scales."""
@@ -229,6 +257,28 @@ def test_smallest_singular_value_of_the_scaled_jacobian_equals_lapacks():
         expect = np.linalg.svd(m, compute_uv=False)[-1]
         got = compiled.sigma_min_diagonal(a, b)
         assert abs(got - expect) <= 1e-15 * max(1.0, np.abs(m).max())
+
+
+def test_the_closed_form_for_two_chains_has_high_relative_accuracy():
+    """n = 2 (``_sigma_min_2``): against the smallest singular value computed in 50-digit
+    arithmetic (mpmath, from the 2 x 2 eigenproblem), to 1e-14 relative, also where sigma is
+    1e-12 of the matrix's size (near a singular point, where LAPACK's is only absolutely
+    accurate)."""
+    import mpmath
+
+    mpmath.mp.dps = 50
+    rng = np.random.default_rng(5)
+    for trial in range(400):
+        a = rng.normal(size=2) * 10.0 ** rng.uniform(-6, 0, 2)
+        b = rng.normal(size=2) * 10.0 ** rng.uniform(-6, 0, 2)
+        if trial % 4 == 0:
+            a[0], b[0] = a[0] * 1e-6, b[0] * 1e-6  # a nearly vanishing row
+        a1, a2, b1, b2 = (mpmath.mpf(float(x)) for x in (*a, *b))
+        m11, m22, m12 = a1**2 + b1**2, a2**2 + b2**2, b1 * b2
+        low = (m11 + m22 - mpmath.sqrt((m11 - m22) ** 2 + 4 * m12**2)) / 2
+        expect = float(mpmath.sqrt(low))
+        got = compiled.sigma_min_diagonal(a, b)
+        assert abs(got - expect) <= 1e-14 * expect
 
 
 @pytest.mark.parametrize("chunk", [1, 2, 7, 4096])

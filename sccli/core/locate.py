@@ -104,8 +104,8 @@ def p_det(lin: sc.Linearization) -> float:
 
 def crosses(values) -> bool:
     """``p_det`` changes sign between consecutive values (never for NaN: not square)."""
-    x = np.asarray(values, dtype=float)
-    return bool(np.any(x[:-1] * x[1:] < 0))
+    x = [float(v) for v in values]
+    return any(a * b < 0 for a, b in zip(x[:-1], x[1:], strict=True))
 
 
 def candidates(values: np.ndarray, near_tol: float) -> np.ndarray:
@@ -116,6 +116,10 @@ def candidates(values: np.ndarray, near_tol: float) -> np.ndarray:
     on both sides the minimum is at least ``vm - max(va - vm, vb - vm) / 2``; the rule uses
     twice that margin, so a minimum between samples is not missed.
     """
+    if len(values) == 3:  # three samples (the curve tracer's case): plain floats
+        va, vm, vb = (float(v) for v in values)
+        inner = vm < va and vm <= vb and vm - max(va - vm, vb - vm) < near_tol
+        return np.array([1] if inner else [], dtype=int)
     x = np.asarray(values, dtype=float)
     if len(x) < 3:
         return np.array([], dtype=int)

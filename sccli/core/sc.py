@@ -92,9 +92,13 @@ class Linearization:
         return np.concatenate([self.j_s[..., None], self.j_theta()], axis=-1)
 
     def nu(self) -> np.ndarray:
-        """Null space function, shape ``(..., n+1)``; the O(n) form when diagonal."""
+        """Null space function, shape ``(..., n+1)``; the O(n) form when diagonal (one point
+        compiled when numba is loaded: :func:`sccli.kernels.batched.null_space`)."""
         if self.diagonal:
-            return null_space_diagonal(self.j_s, self.d_theta)
+            from sccli.kernels.batched import null_space as compiled_null_space
+
+            fast = compiled_null_space(self)
+            return fast if fast is not None else null_space_diagonal(self.j_s, self.d_theta)
         return null_space(self.jacobian())
 
 
@@ -242,6 +246,11 @@ def platform_measures(lin: Linearization, row: np.ndarray | None = None):
     ``row``: the row norms ``|D_p phi_i|`` if already computed. Both are NaN where ``D_p phi``
     has a non-finite entry; ``p_det`` is NaN unless ``n = dof``.
     """
+    from sccli.kernels.batched import platform_measures as compiled_platform
+
+    fast = compiled_platform(lin)
+    if fast is not None:
+        return fast
     dp_hat = platform_matrix(lin, row)
     shape = dp_hat.shape[:-2]
     p, p_det = np.full(shape, np.nan), np.full(shape, np.nan)

@@ -56,11 +56,14 @@ def measures(lin):
     None."""
     if not (loaded() and lin.diagonal and lin.eta.ndim in (1, 2)):
         return None
-    if lin.eta.ndim == 1:
-        one = measures(_batch_of_one(lin))
-        return sc.Measures(one.theta[0], None, one.s_chain[0], one.s[0], one.nu[0],
-                           one.p[0], one.p_det[0])  # fmt: skip
     from sccli.kernels import compiled
+
+    if lin.eta.ndim == 1:  # one point: one call, no batch axes (the location loops' case)
+        n = lin.n
+        out = np.empty(2 * n + 4)
+        compiled.measures_one(*_point_arrays(lin), out)
+        s, nu, p, p_det = out[2 * n :]
+        return sc.Measures(out[:n], None, out[n : 2 * n], s, nu, p, p_det)
 
     count, n = lin.eta.shape
     theta, s_chain, s, nu = (
@@ -81,11 +84,37 @@ def measures(lin):
     return sc.Measures(theta, None, s_chain, s, nu, p, p_det)
 
 
-def _batch_of_one(lin):
-    return sc.Linearization(
-        lin.q[None], lin.eta[None], lin.j_s[None], lin.d_theta[None], lin.d_pose[None],
-        np.asarray(lin.tangent)[None], True, lin.twist_weights, lin.actuator_scale,
+def _point_arrays(lin):
+    """The arrays of a one-point diagonal linearization as the compiled kernels take them."""
+    return (
+        _floats(lin.d_pose), _floats(lin.tangent), _floats(lin.j_s), _floats(lin.d_theta),
+        _floats(lin.twist_weights), _floats(lin.actuator_scale),
     )  # fmt: skip
+
+
+def _floats(x):
+    return np.ascontiguousarray(x, dtype=float)
+
+
+def platform_measures(lin):
+    """``(p, p_det)`` of :func:`sccli.core.sc.platform_measures` at one point, or None."""
+    if not (loaded() and lin.eta.ndim == 1):
+        return None
+    from sccli.kernels import compiled
+
+    p, p_det = compiled.platform_one(_floats(lin.d_pose), _floats(lin.twist_weights))
+    return np.float64(p), np.float64(p_det)
+
+
+def null_space(lin):
+    """:meth:`sccli.core.sc.Linearization.nu` at one point (diagonal), or None."""
+    if not (loaded() and lin.diagonal and lin.eta.ndim == 1):
+        return None
+    from sccli.kernels import compiled
+
+    out = np.empty(lin.n + 1)
+    compiled.null_space_one(_floats(lin.j_s), _floats(lin.d_theta), out)
+    return out
 
 
 def rates(lin, b, gain, normalize: bool):

@@ -23,64 +23,69 @@ from sccli.kernels.model import ARM, HALF_ROD2, POSE, PRISMATIC
 OK, DIVISION, DOMAIN, NONFINITE, STOPPED = 0, 1, 2, 3, 4
 
 
-@njit(cache=True)
-def point(chains, u, s, theta, eta, js, d):
-    """``eta``, ``j_s`` and the diagonal of ``D_theta phi`` at ``(s, theta)`` (in place)."""
+@njit(cache=True, inline="always")
+def point(chains, u, q, eta, js, d):
+    """``eta``, ``j_s`` and the diagonal of ``D_theta phi`` at ``q = (s, theta)`` (in place;
+    elements indexed directly, no array views: this is the RK4 loop's innermost call)."""
+    s = q[0]
     for i in range(chains.shape[0]):
-        c = chains[i]
-        th = theta[i]
-        if c[PRISMATIC] != 0.0:
-            rx, ry, rz = c[0] + s * u[0], c[1] + s * u[1], c[2] + s * u[2]
+        th = q[1 + i]
+        if chains[i, PRISMATIC] != 0.0:
+            rx = chains[i, 0] + s * u[0]
+            ry = chains[i, 1] + s * u[1]
+            rz = chains[i, 2] + s * u[2]
             eta[i] = 0.5 * (rx * rx + ry * ry + rz * rz - th * th)
             js[i] = rx * u[0] + ry * u[1] + rz * u[2]
             d[i] = -th
             continue
         cs, sn = math.cos(th), math.sin(th)
-        ex, ey, ez = cs * c[3] + sn * c[6], cs * c[4] + sn * c[7], cs * c[5] + sn * c[8]
-        arm = c[ARM]
-        rx = c[0] + s * u[0] - arm * ex
-        ry = c[1] + s * u[1] - arm * ey
-        rz = c[2] + s * u[2] - arm * ez
-        eta[i] = 0.5 * (rx * rx + ry * ry + rz * rz) - c[HALF_ROD2]
+        ex = cs * chains[i, 3] + sn * chains[i, 6]
+        ey = cs * chains[i, 4] + sn * chains[i, 7]
+        ez = cs * chains[i, 5] + sn * chains[i, 8]
+        arm = chains[i, ARM]
+        rx = chains[i, 0] + s * u[0] - arm * ex
+        ry = chains[i, 1] + s * u[1] - arm * ey
+        rz = chains[i, 2] + s * u[2] - arm * ez
+        eta[i] = 0.5 * (rx * rx + ry * ry + rz * rz) - chains[i, HALF_ROD2]
         js[i] = rx * u[0] + ry * u[1] + rz * u[2]
         cx, cy, cz = ey * rz - ez * ry, ez * rx - ex * rz, ex * ry - ey * rx
-        d[i] = -arm * (c[9] * cx + c[10] * cy + c[11] * cz)
+        d[i] = -arm * (chains[i, 9] * cx + chains[i, 10] * cy + chains[i, 11] * cz)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def rate(eta, js, d, gain, b, normalize, work, out):
     """Eq. 19 for diagonal ``J_theta``: ``qdot`` into ``out`` (``min_norm_diagonal``).
 
     ``work``: scratch, shape ``(5, n + 1)``. Returns :data:`OK` or :data:`DIVISION` (``nu = 0``).
     """
     n = len(d)
-    pre, suf, nu, acc, v = work[0], work[1], work[2], work[3], work[4]
+    pre, suf, nu, acc, v = 0, 1, 2, 3, 4  # rows of work
     for i in range(n):
-        v[i] = gain[i] * eta[i]
-    pre[0] = 1.0
-    suf[n] = 1.0
+        work[v, i] = gain[i] * eta[i]
+    work[pre, 0] = 1.0
+    work[suf, n] = 1.0
     for i in range(n):
-        pre[i + 1] = pre[i] * d[i]
-        suf[n - 1 - i] = suf[n - i] * d[n - 1 - i]
-    nu0 = pre[n]
-    nu[0] = nu0
+        work[pre, i + 1] = work[pre, i] * d[i]
+        work[suf, n - 1 - i] = work[suf, n - i] * d[n - 1 - i]
+    nu0 = work[pre, n]
+    work[nu, 0] = nu0
     nn = nu0 * nu0
     x0 = 0.0
     for i in range(n):
-        p = pre[i] * suf[i + 1]
+        p = work[pre, i] * work[suf, i + 1]
         nu_i = -js[i] * p
-        nu[i + 1] = nu_i
+        work[nu, i + 1] = nu_i
         nn += nu_i * nu_i
-        a = p * p * v[i]
-        acc[i] = a
+        a = p * p * work[v, i]
+        work[acc, i] = a
         x0 += js[i] * a
     for i in range(n - 1):
         mid = 1.0
         for k in range(i + 1, n):
-            q = pre[i] * mid * suf[k + 1]
-            cross = q * q * (js[k] * v[i] - js[i] * v[k])
-            acc[i] += js[k] * cross
-            acc[k] -= js[i] * cross
+            q = work[pre, i] * mid * work[suf, k + 1]
+            cross = q * q * (js[k] * work[v, i] - js[i] * work[v, k])
+            work[acc, i] += js[k] * cross
+            work[acc, k] -= js[i] * cross
             mid *= d[k]
     if nn == 0.0:
         return DIVISION
@@ -88,15 +93,15 @@ def rate(eta, js, d, gain, b, normalize, work, out):
     if normalize:
         total = 0.0
         for j in range(n + 1):
-            total += nu[j] * nu[j]
+            total += work[nu, j] * work[nu, j]
         b = b / math.sqrt(total)
-    out[0] = b * nu[0] - x0 * inv
+    out[0] = b * nu0 - x0 * inv
     for i in range(n):
-        out[i + 1] = b * nu[i + 1] - d[i] * acc[i] * inv
+        out[i + 1] = b * work[nu, i + 1] - d[i] * work[acc, i] * inv
     return OK
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def smoothstep5(x):
     if x <= 0.0:
         return 0.0
@@ -105,7 +110,7 @@ def smoothstep5(x):
     return x * x * x * (10.0 + x * (-15.0 + 6.0 * x))
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def profile(p, t):
     """``b(t)`` of a packed profile ``p = (kind, sign * value, up, down, duration)``:
     kind 0 constant, 1 quintic (:mod:`sccli.motion.profiles`)."""
@@ -120,16 +125,17 @@ def profile(p, t):
     return p[1] * r
 
 
-@njit(cache=True)
-def field(chains, u, gain, prof, normalize, t, q, scratch, work, out):
-    """The SC field ``f(t, q)`` into ``out``; a code (:data:`DOMAIN` on a non-finite ``q``)."""
-    n = chains.shape[0]
-    for j in range(n + 1):
-        if not math.isfinite(q[j]):
-            return DOMAIN
-    eta, js, d = scratch[0], scratch[1], scratch[2]
-    point(chains, u, q[0], q[1:], eta, js, d)
-    return rate(eta[:n], js[:n], d[:n], gain, profile(prof, t), normalize, work, out)
+@njit(cache=True, inline="always")
+def field(chains, u, gain, prof, normalize, t, q, eta, js, d, work, out):
+    """The SC field ``f(t, q)`` into ``out``; a code (:data:`DOMAIN` on a non-finite ``q``).
+    ``eta, js, d``: scratch, shape ``(n,)``; ``work``: scratch of :func:`rate`."""
+    finite = True
+    for j in range(len(q)):
+        finite = finite and math.isfinite(q[j])
+    if not finite:
+        return DOMAIN
+    point(chains, u, q, eta, js, d)
+    return rate(eta, js, d, gain, profile(prof, t), normalize, work, out)
 
 
 @njit(cache=True)
@@ -141,31 +147,32 @@ def rk4(chains, u, gain, prof, normalize, lo, hi, h, k0, buf):
     """
     n1 = buf.shape[1]
     h2, h6 = 0.5 * h, h / 6.0
-    scratch = np.zeros((3, n1))
+    n = n1 - 1
+    eta, js, d = np.zeros(n), np.zeros(n), np.zeros(n)
     work = np.zeros((5, n1))
     s1, s2, s3, s4 = np.zeros(n1), np.zeros(n1), np.zeros(n1), np.zeros(n1)
     y = np.zeros(n1)
     for j in range(buf.shape[0] - 1):
         q = buf[j]
         t = (k0 + j) * h
-        code = field(chains, u, gain, prof, normalize, t, q, scratch, work, s1)
+        code = field(chains, u, gain, prof, normalize, t, q, eta, js, d, work, s1)
         if code != OK:
             return j, code
         if not lo <= q[0] <= hi:
             return j, STOPPED
         for i in range(n1):
             y[i] = q[i] + h2 * s1[i]
-        code = field(chains, u, gain, prof, normalize, t + h2, y, scratch, work, s2)
+        code = field(chains, u, gain, prof, normalize, t + h2, y, eta, js, d, work, s2)
         if code != OK:
             return j, code
         for i in range(n1):
             y[i] = q[i] + h2 * s2[i]
-        code = field(chains, u, gain, prof, normalize, t + h2, y, scratch, work, s3)
+        code = field(chains, u, gain, prof, normalize, t + h2, y, eta, js, d, work, s3)
         if code != OK:
             return j, code
         for i in range(n1):
             y[i] = q[i] + h * s3[i]
-        code = field(chains, u, gain, prof, normalize, t + h, y, scratch, work, s4)
+        code = field(chains, u, gain, prof, normalize, t + h, y, eta, js, d, work, s4)
         if code != OK:
             return j, code
         total = 0.0
@@ -183,7 +190,7 @@ def residual(chains, u, scale, x, eta, jac):
     n = chains.shape[0]
     q = x / scale
     js, d = np.empty(n), np.empty(n)
-    point(chains, u, q[0], q[1:], eta, js, d)
+    point(chains, u, q, eta, js, d)
     jac[:, :] = 0.0
     for i in range(n):
         jac[i, 0] = js[i] / scale[0]
@@ -296,29 +303,89 @@ def bordered_newton(chains, u, scale, x0, normal, length, xtol, eta_tol, iters):
 def measures_diagonal(d_pose, tangent, j_s, d_theta, w, scale, theta, s_chain, s, nu):
     """The scale-free measures of :func:`sccli.core.sc.measures` for diagonal ``J_theta`` at
     ``N`` points, into ``theta, s_chain (N, n)`` and ``s, nu (N,)``."""
-    count, n, dof = d_pose.shape
+    n = d_pose.shape[1]
     col_a, col_b = np.empty(n), np.empty(n)
-    for k in range(count):
-        speed = 0.0
+    for k in range(d_pose.shape[0]):
+        s[k], nu[k] = _measures_at(
+            d_pose[k], tangent[k], j_s[k], d_theta[k], w, scale, theta[k], s_chain[k], col_a,
+            col_b,
+        )  # fmt: skip
+
+
+@njit(cache=True)
+def _measures_at(d_pose, tangent, j_s, d_theta, w, scale, theta, s_chain, col_a, col_b):
+    """:func:`measures_diagonal` at one point: ``theta, s_chain (n,)`` in place, returns the
+    ``s`` and ``nu`` measures (``col_a, col_b``: scratch, shape ``(n,)``)."""
+    n, dof = d_pose.shape
+    speed = 0.0
+    for j in range(dof):
+        speed += (tangent[j] * w[j]) ** 2
+    speed = max(math.sqrt(speed), 1e-300)
+    top = 0.0
+    for i in range(n):
+        row = 0.0
         for j in range(dof):
-            speed += (tangent[k, j] * w[j]) ** 2
-        speed = max(math.sqrt(speed), 1e-300)
-        top = 0.0
-        for i in range(n):
-            row = 0.0
-            for j in range(dof):
-                row += (d_pose[k, i, j] / w[j]) ** 2
-            row = max(math.sqrt(row), 1e-300)
-            js_hat = j_s[k, i] / (row * speed)
-            jt_hat = d_theta[k, i] / (row * scale[i])
-            theta[k, i] = abs(jt_hat)
-            s_chain[k, i] = abs(js_hat)
-            top = max(top, abs(js_hat))
-            norm = math.sqrt(1.0 + jt_hat * jt_hat)
-            col_b[i] = js_hat / norm
-            col_a[i] = jt_hat / norm
-        s[k] = top
-        nu[k] = sigma_min_diagonal(col_a, col_b)
+            row += (d_pose[i, j] / w[j]) ** 2
+        row = max(math.sqrt(row), 1e-300)
+        js_hat = j_s[i] / (row * speed)
+        jt_hat = d_theta[i] / (row * scale[i])
+        theta[i] = abs(jt_hat)
+        s_chain[i] = abs(js_hat)
+        top = max(top, abs(js_hat))
+        norm = math.sqrt(1.0 + jt_hat * jt_hat)
+        col_b[i] = js_hat / norm
+        col_a[i] = jt_hat / norm
+    return top, sigma_min_diagonal(col_a, col_b)
+
+
+@njit(cache=True)
+def measures_one(d_pose, tangent, j_s, d_theta, w, scale, out):
+    """Every measure of :func:`sccli.core.sc.measures` at one point (diagonal ``J_theta``),
+    platform measures included, in one call: ``out (2n + 4,)`` = ``theta (n), s_chain (n),
+    s, nu, p, p_det``."""
+    n = d_pose.shape[0]
+    out[2 * n], out[2 * n + 1] = _measures_at(
+        d_pose, tangent, j_s, d_theta, w, scale, out[:n], out[n : 2 * n], np.empty(n),
+        np.empty(n),
+    )  # fmt: skip
+    out[2 * n + 2], out[2 * n + 3] = platform_one(d_pose, w)
+
+
+@njit(cache=True)
+def platform_one(d_pose, w):
+    """``(p, p_det)`` of :func:`sccli.core.sc.platform_measures` at one point from the raw
+    ``D_p phi (n, dof)`` and the twist weights (the row-normalised, weighted matrix of
+    :func:`sccli.core.sc.platform_matrix` is formed here)."""
+    n, dof = d_pose.shape
+    dp_hat = np.empty((n, dof))
+    for i in range(n):
+        row = 0.0
+        for j in range(dof):
+            dp_hat[i, j] = d_pose[i, j] / w[j]
+            row += dp_hat[i, j] ** 2
+        row = max(math.sqrt(row), 1e-300)
+        for j in range(dof):
+            dp_hat[i, j] /= row
+    return _platform_of(dp_hat)
+
+
+@njit(cache=True)
+def null_space_one(j_s, d, out):
+    """:func:`sccli.core.sc.null_space_diagonal` at one point into ``out (n + 1,)``:
+    ``nu_0 = prod d_i``, ``nu_i = -j_s,i prod_{j != i} d_j`` (prefix and suffix products)."""
+    n = len(d)
+    before = np.empty(n)
+    acc = 1.0
+    for i in range(n):
+        before[i] = acc
+        acc *= d[i]
+    after = 1.0
+    for i in range(n - 1, -1, -1):
+        others = before[i] * after
+        out[i + 1] = -j_s[i] * others
+        if i == 0:
+            out[0] = others * d[0]  # in numpy's order: (prod_{j != 0} d_j) d_0
+        after *= d[i]
 
 
 @njit(cache=True)
@@ -402,6 +469,8 @@ def sigma_min_diagonal(a, b):
     ``mu`` has high relative accuracy (no cancellation), like a bidiagonal SVD's.
     """
     n = len(a)
+    if n == 2:
+        return _sigma_min_2(a[0], a[1], b[0], b[1])
     low = 0
     for j in range(1, n):
         if a[j] * a[j] < a[low] * a[low]:
@@ -454,6 +523,20 @@ def sigma_min_diagonal(a, b):
         mu = nxt
     mu = min(mu, cap)
     return math.sqrt(d1 + mu)
+
+
+@njit(cache=True)
+def _sigma_min_2(a1, a2, b1, b2):
+    """:func:`sigma_min_diagonal` for ``n = 2`` in closed form, with high relative accuracy:
+    ``lambda_min = det / lambda_max`` of ``M M^T``, where ``det`` is the sum of the squared
+    2 x 2 minors of ``M`` (Cauchy-Binet: ``a1^2 b2^2 + a2^2 b1^2 + a1^2 a2^2``, no
+    cancellation) and ``lambda_max = (tr + sqrt((m11 - m22)^2 + 4 m12^2)) / 2`` (none either)."""
+    m11, m22, m12 = a1 * a1 + b1 * b1, a2 * a2 + b2 * b2, b1 * b2
+    top = 0.5 * (m11 + m22 + math.sqrt((m11 - m22) ** 2 + 4.0 * m12 * m12))
+    if top == 0.0:
+        return 0.0
+    det = (a1 * b2) ** 2 + (a2 * b1) ** 2 + (a1 * a2) ** 2
+    return math.sqrt(det / top)
 
 
 @njit(cache=True)
@@ -523,12 +606,15 @@ def platform(dp_hat, p, p_det):
     """The platform measures of :func:`sccli.core.sc.platform_measures` at ``N`` points from
     ``dp_hat (N, n, dof)``: ``p`` the smallest singular value, ``p_det`` the determinant when
     square; NaN where an entry is not finite (and ``p_det`` NaN unless ``n = dof``)."""
-    count, n, dof = dp_hat.shape
-    for k in range(count):
-        a = dp_hat[k]
-        p[k], p_det[k] = np.nan, np.nan
-        if not np.isfinite(a).all():
-            continue
-        p[k] = sigma_min(a.copy() if n >= dof else a.T.copy())
-        if n == dof:
-            p_det[k] = determinant(a)
+    for k in range(dp_hat.shape[0]):
+        p[k], p_det[k] = _platform_of(dp_hat[k])
+
+
+@njit(cache=True)
+def _platform_of(a):
+    """``(p, p_det)`` of one row-normalised ``D_p phi`` ``a (n, dof)`` (see :func:`platform`)."""
+    n, dof = a.shape
+    if not np.isfinite(a).all():
+        return np.nan, np.nan
+    p = sigma_min(a.copy() if n >= dof else a.T.copy())
+    return p, (determinant(a) if n == dof else np.nan)
