@@ -15,7 +15,7 @@ from sccli.spec import load_scenario
 from sccli.sweep import engine
 from sccli.sweep.cases import Cases
 from sccli.sweep.spec import load_sweep
-from sccli.sweep.work import Job, ScenarioSource
+from sccli.sweep.work import Job, ScenarioSource, kernels
 
 
 @pytest.fixture(scope="module")
@@ -62,8 +62,9 @@ def test_rows_record_what_one_by_one_runs_find(mixed, reference):
             assert "not reachable" in row["message"]
             continue
         sc_ = load_scenario("five_bar_paper", list(case.sets))
-        settings = Settings(**sc_.classify_options)  # numpy kernels, as the job pins them
-        result = classify(sc_.mechanism, sc_.path, sc_.q0, settings, compiled=False)
+        settings = Settings(**sc_.classify_options)
+        with kernels("numpy"):  # as the job pins them (numba may be loaded in this process)
+            result = classify(sc_.mechanism, sc_.path, sc_.q0, settings)
         assert row["result"] == result.status and row["closed"] == result.closed
         assert row["labels"] == " ".join(e.label for e in result.events)
         for kind, n in result.counts().items():

@@ -20,6 +20,8 @@ LOAD_COST = 0.9
 #: The same with an empty cache: compiling every kernel once costs 30 s on the loaded 2-core
 #: machine (load average 5), about 15 s quiet; later processes load the cache.
 COMPILE_COST = 15.0
+#: The modules of :mod:`sccli.kernels.compiled` whose functions numba caches.
+COMPILED_MODULES = ("field", "correct", "linear", "measure")
 #: Once numba is loaded in the process, work above this (s) runs compiled (call overhead).
 LOADED_COST = 1e-3
 
@@ -39,11 +41,13 @@ def cached() -> bool:
     """The compiled functions are in numba's on-disk cache (no compile on first call): next to
     the source, or under ``NUMBA_CACHE_DIR`` when that is set. Unsure means no (the policy
     then assumes the compile cost, which only makes it keep numpy longer)."""
-    index = f"compiled.*.py{sys.version_info.major}{sys.version_info.minor}.nbi"
+    version = f"py{sys.version_info.major}{sys.version_info.minor}"
+    indexes = [f"{module}.*.{version}.nbi" for module in COMPILED_MODULES]
     custom = os.environ.get("NUMBA_CACHE_DIR")
     if custom:
-        return any(Path(custom).glob(f"**/{index}"))
-    return any((Path(__file__).resolve().parent / "__pycache__").glob(index))
+        return all(any(Path(custom).glob(f"**/{index}")) for index in indexes)
+    folder = Path(__file__).resolve().parent / "compiled" / "__pycache__"
+    return all(any(folder.glob(index)) for index in indexes)
 
 
 def use_compiled(numpy_seconds: float) -> bool:

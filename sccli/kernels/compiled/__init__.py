@@ -1,0 +1,45 @@
+"""numba-compiled inner loops on the arrays of :mod:`sccli.kernels.model`, by what they serve:
+
+* :mod:`~sccli.kernels.compiled.field` - the SC field (eq. 19) and the RK4 loop of ``track``;
+* :mod:`~sccli.kernels.compiled.correct` - the Newton correctors of ``classify``'s tracer;
+* :mod:`~sccli.kernels.compiled.linear` - the linearization of :func:`sccli.core.sc.linearize`;
+* :mod:`~sccli.kernels.compiled.measure` - the measures of :func:`sccli.core.sc.measures`.
+
+Importing this package imports numba and compiles nothing; the functions compile on first
+call (``cache=True``: once per machine, then loaded from ``__pycache__``).
+"""
+
+from sccli.kernels.compiled.correct import bordered_newton, newton, residual
+from sccli.kernels.compiled.field import (
+    DIVISION,
+    DOMAIN,
+    NONFINITE,
+    OK,
+    STOPPED,
+    field,
+    point,
+    profile,
+    profiles,
+    rate,
+    rates,
+    rk4,
+    smoothstep5,
+)
+from sccli.kernels.compiled.linear import linearize, linearize_one
+from sccli.kernels.compiled.measure import (
+    determinant,
+    measures_diagonal,
+    measures_one,
+    null_space_one,
+    platform,
+    platform_one,
+    sigma_min,
+    sigma_min_diagonal,
+)
+
+__all__ = [
+    "DIVISION", "DOMAIN", "NONFINITE", "OK", "STOPPED", "bordered_newton", "determinant",
+    "field", "linearize", "linearize_one", "measures_diagonal", "measures_one", "newton",
+    "null_space_one", "platform", "platform_one", "point", "profile", "profiles", "rate",
+    "rates", "residual", "rk4", "sigma_min", "sigma_min_diagonal", "smoothstep5",
+]  # fmt: skip

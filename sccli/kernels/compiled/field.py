@@ -1,0 +1,199 @@
+"""The SC field of eq. 19 and the RK4 loop of ``track``, compiled.
+
+Each function repeats, operation for operation, a float kernel of :mod:`sccli.motion` (the
+SC field of :mod:`sccli.motion.controller` with the translating kernels of
+:mod:`sccli.motion.kernels`, the RK4 step of :mod:`sccli.motion.integrate`, the profiles of
+:mod:`sccli.motion.profiles`), so both give the same numbers up to the order of a few
+additions. Errors cannot be raised from inside the loop as Python does, so they come back as
+codes (:data:`OK`, :data:`DIVISION`, :data:`DOMAIN`, :data:`NONFINITE`, :data:`STOPPED`).
+The innermost functions are inlined into the loop (``inline="always"``).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from sccli.kernels.model import ARM, HALF_ROD2, PRISMATIC
+
+OK, DIVISION, DOMAIN, NONFINITE, STOPPED = 0, 1, 2, 3, 4
+
+
+@njit(cache=True, inline="always")
+def point(chains, u, q, eta, js, d):
+    """``eta``, ``j_s`` and the diagonal of ``D_theta phi`` at ``q = (s, theta)`` (in place;
+    elements indexed directly, no array views: this is the RK4 loop's innermost call)."""
+    s = q[0]
+    for i in range(chains.shape[0]):
+        th = q[1 + i]
+        if chains[i, PRISMATIC] != 0.0:
+            rx = chains[i, 0] + s * u[0]
+            ry = chains[i, 1] + s * u[1]
+            rz = chains[i, 2] + s * u[2]
+            eta[i] = 0.5 * (rx * rx + ry * ry + rz * rz - th * th)
+            js[i] = rx * u[0] + ry * u[1] + rz * u[2]
+            d[i] = -th
+            continue
+        cs, sn = math.cos(th), math.sin(th)
+        ex = cs * chains[i, 3] + sn * chains[i, 6]
+        ey = cs * chains[i, 4] + sn * chains[i, 7]
+        ez = cs * chains[i, 5] + sn * chains[i, 8]
+        arm = chains[i, ARM]
+        rx = chains[i, 0] + s * u[0] - arm * ex
+        ry = chains[i, 1] + s * u[1] - arm * ey
+        rz = chains[i, 2] + s * u[2] - arm * ez
+        eta[i] = 0.5 * (rx * rx + ry * ry + rz * rz) - chains[i, HALF_ROD2]
+        js[i] = rx * u[0] + ry * u[1] + rz * u[2]
+        cx, cy, cz = ey * rz - ez * ry, ez * rx - ex * rz, ex * ry - ey * rx
+        d[i] = -arm * (chains[i, 9] * cx + chains[i, 10] * cy + chains[i, 11] * cz)
+
+
+@njit(cache=True, inline="always")
+def rate(eta, js, d, gain, b, normalize, work, out):
+    """Eq. 19 for diagonal ``J_theta``: ``qdot`` into ``out`` (``min_norm_diagonal``).
+
+    ``work``: scratch, shape ``(5, n + 1)``. Returns :data:`OK` or :data:`DIVISION` (``nu = 0``).
+    """
+    n = len(d)
+    pre, suf, nu, acc, v = 0, 1, 2, 3, 4  # rows of work
+    for i in range(n):
+        work[v, i] = gain[i] * eta[i]
+    work[pre, 0] = 1.0
+    work[suf, n] = 1.0
+    for i in range(n):
+        work[pre, i + 1] = work[pre, i] * d[i]
+        work[suf, n - 1 - i] = work[suf, n - i] * d[n - 1 - i]
+    nu0 = work[pre, n]
+    work[nu, 0] = nu0
+    nn = nu0 * nu0
+    x0 = 0.0
+    for i in range(n):
+        p = work[pre, i] * work[suf, i + 1]
+        nu_i = -js[i] * p
+        work[nu, i + 1] = nu_i
+        nn += nu_i * nu_i
+        a = p * p * work[v, i]
+        work[acc, i] = a
+        x0 += js[i] * a
+    for i in range(n - 1):
+        mid = 1.0
+        for k in range(i + 1, n):
+            q = work[pre, i] * mid * work[suf, k + 1]
+            cross = q * q * (js[k] * work[v, i] - js[i] * work[v, k])
+            work[acc, i] += js[k] * cross
+            work[acc, k] -= js[i] * cross
+            mid *= d[k]
+    if nn == 0.0:
+        return DIVISION
+    inv = 1.0 / nn
+    if normalize:
+        total = 0.0
+        for j in range(n + 1):
+            total += work[nu, j] * work[nu, j]
+        b = b / math.sqrt(total)
+    out[0] = b * nu0 - x0 * inv
+    for i in range(n):
+        out[i + 1] = b * work[nu, i + 1] - d[i] * work[acc, i] * inv
+    return OK
+
+
+@njit(cache=True, inline="always")
+def smoothstep5(x):
+    if x <= 0.0:
+        return 0.0
+    if x >= 1.0:
+        return 1.0
+    return x * x * x * (10.0 + x * (-15.0 + 6.0 * x))
+
+
+@njit(cache=True, inline="always")
+def profile(p, t):
+    """``b(t)`` of a packed profile ``p = (kind, sign * value, up, down, duration)``:
+    kind 0 constant, 1 quintic (:mod:`sccli.motion.profiles`)."""
+    if p[0] == 0.0:
+        return p[1]
+    r = 1.0
+    up, down, duration = p[2], p[3], p[4]
+    if up > 0.0 and t < up:
+        r = smoothstep5(t / up)
+    if down > 0.0 and t > duration - down:
+        r = min(r, smoothstep5((duration - t) / down))
+    return p[1] * r
+
+
+@njit(cache=True, inline="always")
+def field(chains, u, gain, prof, normalize, t, q, eta, js, d, work, out):
+    """The SC field ``f(t, q)`` into ``out``; a code (:data:`DOMAIN` on a non-finite ``q``).
+    ``eta, js, d``: scratch, shape ``(n,)``; ``work``: scratch of :func:`rate`."""
+    finite = True
+    for j in range(len(q)):
+        finite = finite and math.isfinite(q[j])
+    if not finite:
+        return DOMAIN
+    point(chains, u, q, eta, js, d)
+    return rate(eta, js, d, gain, profile(prof, t), normalize, work, out)
+
+
+@njit(cache=True)
+def rk4(chains, u, gain, prof, normalize, lo, hi, h, k0, buf):
+    """RK4 steps ``k0 .. k0 + len(buf) - 2`` from the state ``buf[0]``, writing ``buf[j + 1]``.
+
+    Returns ``(j, code)``: the steps taken and why the run ended (:data:`OK` when all were
+    taken; :data:`STOPPED`: ``s`` outside ``[lo, hi]`` at the start of step ``k0 + j``).
+    """
+    n1 = buf.shape[1]
+    h2, h6 = 0.5 * h, h / 6.0
+    n = n1 - 1
+    eta, js, d = np.zeros(n), np.zeros(n), np.zeros(n)
+    work = np.zeros((5, n1))
+    s1, s2, s3, s4 = np.zeros(n1), np.zeros(n1), np.zeros(n1), np.zeros(n1)
+    y = np.zeros(n1)
+    for j in range(buf.shape[0] - 1):
+        q = buf[j]
+        t = (k0 + j) * h
+        code = field(chains, u, gain, prof, normalize, t, q, eta, js, d, work, s1)
+        if code != OK:
+            return j, code
+        if not lo <= q[0] <= hi:
+            return j, STOPPED
+        for i in range(n1):
+            y[i] = q[i] + h2 * s1[i]
+        code = field(chains, u, gain, prof, normalize, t + h2, y, eta, js, d, work, s2)
+        if code != OK:
+            return j, code
+        for i in range(n1):
+            y[i] = q[i] + h2 * s2[i]
+        code = field(chains, u, gain, prof, normalize, t + h2, y, eta, js, d, work, s3)
+        if code != OK:
+            return j, code
+        for i in range(n1):
+            y[i] = q[i] + h * s3[i]
+        code = field(chains, u, gain, prof, normalize, t + h, y, eta, js, d, work, s4)
+        if code != OK:
+            return j, code
+        total = 0.0
+        for i in range(n1):
+            buf[j + 1, i] = q[i] + h6 * (s1[i] + 2.0 * (s2[i] + s3[i]) + s4[i])
+            total += buf[j + 1, i]
+        if not math.isfinite(total):
+            return j, NONFINITE
+    return buf.shape[0] - 1, OK
+
+
+@njit(cache=True)
+def rates(eta, j_s, d_theta, gain, b, normalize, out):
+    """Eq. 19 at ``N`` points (:func:`rate` on each); NaN where ``nu = 0`` exactly."""
+    count, n = eta.shape
+    work = np.zeros((5, n + 1))
+    for k in range(count):
+        if rate(eta[k], j_s[k], d_theta[k], gain, b[k], normalize, work, out[k]) != OK:
+            out[k, :] = np.nan
+
+
+@njit(cache=True)
+def profiles(p, t, out):
+    """``b(t)`` of a packed profile at every ``t`` (:func:`profile`)."""
+    for k in range(len(t)):
+        out[k] = profile(p, t[k])

@@ -1,0 +1,261 @@
+"""The scale-free measures of :func:`sccli.core.sc.measures` (platform measures included)
+and the null space function, compiled, at one point or a batch."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+
+@njit(cache=True)
+def measures_diagonal(d_pose, tangent, j_s, d_theta, w, scale, theta, s_chain, s, nu):
+    """The scale-free measures of :func:`sccli.core.sc.measures` for diagonal ``J_theta`` at
+    ``N`` points, into ``theta, s_chain (N, n)`` and ``s, nu (N,)``."""
+    n = d_pose.shape[1]
+    col_a, col_b = np.empty(n), np.empty(n)
+    for k in range(d_pose.shape[0]):
+        s[k], nu[k] = _measures_at(
+            d_pose[k], tangent[k], j_s[k], d_theta[k], w, scale, theta[k], s_chain[k], col_a,
+            col_b,
+        )  # fmt: skip
+
+
+@njit(cache=True)
+def _measures_at(d_pose, tangent, j_s, d_theta, w, scale, theta, s_chain, col_a, col_b):
+    """:func:`measures_diagonal` at one point: ``theta, s_chain (n,)`` in place, returns the
+    ``s`` and ``nu`` measures (``col_a, col_b``: scratch, shape ``(n,)``)."""
+    n, dof = d_pose.shape
+    speed = 0.0
+    for j in range(dof):
+        speed += (tangent[j] * w[j]) ** 2
+    speed = max(math.sqrt(speed), 1e-300)
+    top = 0.0
+    for i in range(n):
+        row = 0.0
+        for j in range(dof):
+            row += (d_pose[i, j] / w[j]) ** 2
+        row = max(math.sqrt(row), 1e-300)
+        js_hat = j_s[i] / (row * speed)
+        jt_hat = d_theta[i] / (row * scale[i])
+        theta[i] = abs(jt_hat)
+        s_chain[i] = abs(js_hat)
+        top = max(top, abs(js_hat))
+        norm = math.sqrt(1.0 + jt_hat * jt_hat)
+        col_b[i] = js_hat / norm
+        col_a[i] = jt_hat / norm
+    return top, sigma_min_diagonal(col_a, col_b)
+
+
+@njit(cache=True)
+def measures_one(d_pose, tangent, j_s, d_theta, w, scale, out):
+    """Every measure of :func:`sccli.core.sc.measures` at one point (diagonal ``J_theta``),
+    platform measures included, in one call: ``out (2n + 4,)`` = ``theta (n), s_chain (n),
+    s, nu, p, p_det``."""
+    n = d_pose.shape[0]
+    out[2 * n], out[2 * n + 1] = _measures_at(
+        d_pose, tangent, j_s, d_theta, w, scale, out[:n], out[n : 2 * n], np.empty(n),
+        np.empty(n),
+    )  # fmt: skip
+    out[2 * n + 2], out[2 * n + 3] = platform_one(d_pose, w)
+
+
+@njit(cache=True)
+def null_space_one(j_s, d, out):
+    """:func:`sccli.core.sc.null_space_diagonal` at one point into ``out (n + 1,)``:
+    ``nu_0 = prod d_i``, ``nu_i = -j_s,i prod_{j != i} d_j`` (prefix and suffix products)."""
+    n = len(d)
+    before = np.empty(n)
+    acc = 1.0
+    for i in range(n):
+        before[i] = acc
+        acc *= d[i]
+    after = 1.0
+    for i in range(n - 1, -1, -1):
+        others = before[i] * after
+        out[i + 1] = -j_s[i] * others
+        if i == 0:
+            out[0] = others * d[0]  # in numpy's order: (prod_{j != 0} d_j) d_0
+        after *= d[i]
+
+
+@njit(cache=True)
+def sigma_min_diagonal(a, b):
+    """Smallest singular value of ``M = [b | diag(a)]`` (``n x (n+1)``): the square root of
+    the smallest eigenvalue of ``M M^T = diag(a^2) + b b^T``.
+
+    With ``d_j = a_j^2``, ``d_1`` the smallest, ``lambda = d_1 + mu`` and ``mu`` the root of
+    ``F(mu) = mu (1 + psi(mu)) - b_1^2``, ``psi(mu) = sum_{j != 1} b_j^2 / (d_j - d_1 - mu)``
+    in ``[0, delta)`` (``delta`` the next pole): ``F`` is increasing and convex there, so
+    Newton from the right of the root (safeguarded by bisection) converges monotonically, and
+    ``mu`` has high relative accuracy (no cancellation), like a bidiagonal SVD's.
+    """
+    n = len(a)
+    if n == 2:
+        return _sigma_min_2(a[0], a[1], b[0], b[1])
+    low = 0
+    for j in range(1, n):
+        if a[j] * a[j] < a[low] * a[low]:
+            low = j
+    d1 = a[low] * a[low]
+    z1 = b[low] * b[low]
+    delta = np.inf  # the next pole: an index with b_j != 0 (others are eigenvalues d_j)
+    cap = np.inf  # smallest eigenvalue offset from a deflated index (b_j = 0)
+    for j in range(n):
+        if j == low:
+            continue
+        dj = a[j] * a[j] - d1
+        if b[j] == 0.0:
+            cap = min(cap, dj)
+        else:
+            delta = min(delta, dj)
+    if z1 == 0.0 or delta == 0.0 or cap == 0.0:
+        return math.sqrt(d1)
+    lo, hi = 0.0, min(delta, cap)
+
+    def f_and_slope(mu):
+        psi, slope = 0.0, 0.0
+        for j in range(n):
+            if j != low and b[j] != 0.0:
+                gap = a[j] * a[j] - d1 - mu
+                if gap <= 0.0:  # at or past the pole: right of the root
+                    return np.inf, 1.0
+                term = b[j] * b[j] / gap
+                psi += term
+                slope += term / gap
+        return mu * (1.0 + psi) - z1, 1.0 + psi + mu * slope
+
+    psi0 = f_and_slope(0.0)[1] - 1.0
+    mu = z1 / (1.0 + psi0)  # F(mu) >= 0 here: right of the root, if below the pole
+    if not mu < hi:
+        mu = 0.5 * hi
+    for _ in range(200):
+        f, slope = f_and_slope(mu)
+        if f == 0.0:
+            break
+        if f > 0.0:
+            hi = mu
+        else:
+            lo = mu
+        step = mu - f / slope
+        nxt = step if lo < step < hi else 0.5 * (lo + hi)
+        if abs(nxt - mu) <= 1e-16 * mu or hi - lo <= 1e-16 * hi:
+            mu = nxt
+            break
+        mu = nxt
+    mu = min(mu, cap)
+    return math.sqrt(d1 + mu)
+
+
+@njit(cache=True)
+def _sigma_min_2(a1, a2, b1, b2):
+    """:func:`sigma_min_diagonal` for ``n = 2`` in closed form, with high relative accuracy:
+    ``lambda_min = det / lambda_max`` of ``M M^T``, where ``det`` is the sum of the squared
+    2 x 2 minors of ``M`` (Cauchy-Binet: ``a1^2 b2^2 + a2^2 b1^2 + a1^2 a2^2``, no
+    cancellation) and ``lambda_max = (tr + sqrt((m11 - m22)^2 + 4 m12^2)) / 2`` (none either)."""
+    m11, m22, m12 = a1 * a1 + b1 * b1, a2 * a2 + b2 * b2, b1 * b2
+    top = 0.5 * (m11 + m22 + math.sqrt((m11 - m22) ** 2 + 4.0 * m12 * m12))
+    if top == 0.0:
+        return 0.0
+    det = (a1 * b2) ** 2 + (a2 * b1) ** 2 + (a1 * a2) ** 2
+    return math.sqrt(det / top)
+
+
+@njit(cache=True)
+def sigma_min(b):
+    """Smallest singular value of the ``(m, k)`` matrix ``b`` (``m >= k``; destroyed), by
+    one-sided Jacobi: columns are rotated until orthogonal, their norms are then the singular
+    values (accurate to about ``eps`` times the largest, as LAPACK's)."""
+    m, k = b.shape
+    for _ in range(60):
+        rotated = False
+        for p in range(k - 1):
+            for r in range(p + 1, k):
+                alpha, beta, gamma = 0.0, 0.0, 0.0
+                for i in range(m):
+                    alpha += b[i, p] * b[i, p]
+                    beta += b[i, r] * b[i, r]
+                    gamma += b[i, p] * b[i, r]
+                if gamma == 0.0 or abs(gamma) <= 1e-15 * math.sqrt(alpha * beta):
+                    continue
+                rotated = True
+                zeta = (beta - alpha) / (2.0 * gamma)
+                t = (1.0 if zeta >= 0 else -1.0) / (abs(zeta) + math.sqrt(1.0 + zeta * zeta))
+                c = 1.0 / math.sqrt(1.0 + t * t)
+                s = c * t
+                for i in range(m):
+                    x, y = b[i, p], b[i, r]
+                    b[i, p] = c * x - s * y
+                    b[i, r] = s * x + c * y
+        if not rotated:
+            break
+    low = np.inf
+    for p in range(k):
+        total = 0.0
+        for i in range(m):
+            total += b[i, p] * b[i, p]
+        low = min(low, math.sqrt(total))
+    return low
+
+
+@njit(cache=True)
+def determinant(a):
+    """``det a`` by Gaussian elimination with partial pivoting (as LAPACK ``getrf``)."""
+    a = a.copy()
+    m = a.shape[0]
+    det = 1.0
+    for c in range(m):
+        p = c
+        for r in range(c + 1, m):
+            if abs(a[r, c]) > abs(a[p, c]):
+                p = r
+        if a[p, c] == 0.0:
+            return 0.0
+        if p != c:
+            for k in range(m):
+                a[c, k], a[p, k] = a[p, k], a[c, k]
+            det = -det
+        det *= a[c, c]
+        for r in range(c + 1, m):
+            f = a[r, c] / a[c, c]
+            for k in range(c, m):
+                a[r, k] -= f * a[c, k]
+    return det
+
+
+@njit(cache=True)
+def platform(dp_hat, p, p_det):
+    """The platform measures of :func:`sccli.core.sc.platform_measures` at ``N`` points from
+    ``dp_hat (N, n, dof)``: ``p`` the smallest singular value, ``p_det`` the determinant when
+    square; NaN where an entry is not finite (and ``p_det`` NaN unless ``n = dof``)."""
+    for k in range(dp_hat.shape[0]):
+        p[k], p_det[k] = _platform_of(dp_hat[k])
+
+
+@njit(cache=True)
+def platform_one(d_pose, w):
+    """``(p, p_det)`` of :func:`sccli.core.sc.platform_measures` at one point from the raw
+    ``D_p phi (n, dof)`` and the twist weights (the row-normalised, weighted matrix of
+    :func:`sccli.core.sc.platform_matrix` is formed here)."""
+    n, dof = d_pose.shape
+    dp_hat = np.empty((n, dof))
+    for i in range(n):
+        row = 0.0
+        for j in range(dof):
+            dp_hat[i, j] = d_pose[i, j] / w[j]
+            row += dp_hat[i, j] ** 2
+        row = max(math.sqrt(row), 1e-300)
+        for j in range(dof):
+            dp_hat[i, j] /= row
+    return _platform_of(dp_hat)
+
+
+@njit(cache=True)
+def _platform_of(a):
+    """``(p, p_det)`` of one row-normalised ``D_p phi`` ``a (n, dof)`` (see :func:`platform`)."""
+    n, dof = a.shape
+    if not np.isfinite(a).all():
+        return np.nan, np.nan
+    p = sigma_min(a.copy() if n >= dof else a.T.copy())
+    return p, (determinant(a) if n == dof else np.nan)
