@@ -17,7 +17,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from sccli.core import locate, sc
+from sccli.core import locate, platform, sc
 from sccli.curve.classify import Settings, classify
 from sccli.kernels.model import model
 from sccli.motion.track import track
@@ -226,9 +226,9 @@ def test_compiled_one_point_measures_equal_numpy(name, monkeypatch):
         checked = 0
         for lin in lins:
             monkeypatch.setattr(batched, "loaded", lambda: False)
-            ref_m, ref_p, ref_nu = sc.measures(lin), sc.platform_measures(lin), lin.nu()
+            ref_m, ref_p, ref_nu = sc.measures(lin), platform.platform_measures(lin), lin.nu()
             monkeypatch.setattr(batched, "loaded", lambda: True)
-            got_m, got_p, got_nu = sc.measures(lin), sc.platform_measures(lin), lin.nu()
+            got_m, got_p, got_nu = sc.measures(lin), platform.platform_measures(lin), lin.nu()
             for field in ("theta", "s_chain", "s", "nu", "p", "p_det"):
                 np.testing.assert_allclose(getattr(got_m, field), getattr(ref_m, field),
                                            rtol=0, atol=AGREE)  # fmt: skip
@@ -309,7 +309,7 @@ def test_compiled_chunks_are_the_whole_run(chunk, monkeypatch):
 
 def test_platform_measures_of_any_shape_equal_lapacks():
     """p (Jacobi) and p_det (LU) against numpy's SVD and det, square and not, rank deficient
-    and with a non-finite entry (NaN, as sc.platform_measures gives)."""
+    and with a non-finite entry (NaN, as platform.platform_measures gives)."""
     rng = np.random.default_rng(5)
     for n, dof in [(2, 2), (3, 3), (6, 6), (2, 3), (3, 6), (4, 3)]:
         a = rng.normal(size=(50, n, dof))

@@ -21,7 +21,7 @@ from conftest import M, five_bar
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from sccli.core import locate, sc
+from sccli.core import locate, platform, sc
 from sccli.core.paths import line_from_angle
 from sccli.curve.classify import Settings, classify
 from sccli.motion.track import track
@@ -337,5 +337,5 @@ def test_non_finite_d_p_phi_gives_nan_measures_not_an_exception(paper):
     lin = sc.linearize(sc_.mechanism, sc_.path, np.array([sc_.q0, sc_.q0]))
     bad = lin.d_pose.copy()
     bad[1, 0, 0] = np.inf
-    p, p_det = sc.platform_measures(dataclasses.replace(lin, d_pose=bad))
+    p, p_det = platform.platform_measures(dataclasses.replace(lin, d_pose=bad))
     assert np.isfinite(p[0]) and np.isfinite(p_det[0]) and np.isnan(p[1]) and np.isnan(p_det[1])

@@ -13,7 +13,7 @@ a :class:`Param`: a callable ``point(tau) -> x`` on ``[lo, hi]`` with ``lin(x)``
   ``near_tol``); located by bounded minimisation. A minimum of ``s`` below ``near_tol`` is
   S2 (near between ``tol`` and ``near_tol``) unless the point is exactly S1/S3/S4; a minimum
   of ``nu`` is kept when the point classifies S3 or S4.
-* **Platform singularity** (kind ``P``, :func:`sccli.core.sc.platform_point`): a sign change
+* **Platform singularity** (kind ``P``, :func:`sccli.core.platform.platform_point`): a sign change
   of ``p_det`` (the signed determinant of the row-normalised ``D_p phi``) located by
   ``brentq``, and a local minimum of the ``p`` measure by the same candidate rule, located by
   bounded minimisation. Where ``D_p phi`` only touches singularity (``p_det`` has a double
@@ -34,7 +34,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sccli.core import sc
+from sccli.core import platform, sc
 from sccli.core.brent import brentq, fminbound
 
 #: Default location tolerance on the parameter ``tau``.
@@ -91,15 +91,15 @@ def nu0(lin: sc.Linearization) -> float:
 
 def measure(lin: sc.Linearization, name: str) -> float:
     """The scale-free measure ``name`` (``s``, ``nu`` or ``p``) of :func:`sccli.core.sc.measures`
-    (``p`` alone by :func:`sccli.core.sc.platform_measures`, which is all it needs)."""
+    (``p`` alone by :func:`sccli.core.platform.platform_measures`, which is all it needs)."""
     if name == "p":
-        return float(sc.platform_measures(lin)[0])
+        return float(platform.platform_measures(lin)[0])
     return float(getattr(sc.measures(lin), name))
 
 
 def p_det(lin: sc.Linearization) -> float:
     """The platform test function: signed determinant of the row-normalised ``D_p phi``."""
-    return float(sc.platform_measures(lin)[1])
+    return float(platform.platform_measures(lin)[1])
 
 
 def crosses(values) -> bool:
@@ -198,7 +198,7 @@ def locate_platform_root(param, tol, near_tol, test, xtol=XTOL):
     """The P point where ``p_det`` changes sign on ``[lo, hi]``, or None."""
     tau = root(param, p_det, xtol)
     x = param.point(tau)
-    pc = sc.platform_point(param.lin(x), tol, near_tol)
+    pc = platform.platform_point(param.lin(x), tol, near_tol)
     return None if pc is None else Found(tau, x, pc, test)
 
 
@@ -213,7 +213,7 @@ def locate_platform_minimum(param, start, tol, near_tol, xtol=XTOL):
     if measure(lin, "p") < tol:
         tau = touch(param, tau, xtol)
         lin = param.at(tau)
-    pc = sc.platform_point(lin, tol, near_tol)
+    pc = platform.platform_point(lin, tol, near_tol)
     test = "local minimum of the p measure"
     return None if pc is None else Found(tau, param.point(tau), pc, test)
 

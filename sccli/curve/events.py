@@ -70,7 +70,7 @@ class Event:
         What else is true at the place (e.g. a folded near-Type-B or P point).
     direction : tuple of float
         For ``P``: the singular direction, the twist the platform can make with the motors
-        locked (:class:`sccli.core.sc.PlatformDirection`); empty otherwise.
+        locked (:class:`sccli.core.platform.PlatformDirection`); empty otherwise.
     """
 
     kind: str

@@ -1,9 +1,9 @@
 """What each singular passage of a run demands of the motors.
 
 The platform measure ``sigma_p`` is the core's ``p`` measure
-(:func:`sccli.core.sc.platform_measures`: the smallest singular value of ``D_p phi`` with
+(:func:`sccli.core.platform.platform_measures`: the smallest singular value of ``D_p phi`` with
 unit rows on the weighted twist); ``v`` is its singular twist
-(:func:`sccli.core.sc.platform_direction`), the motion the platform could make with the
+(:func:`sccli.core.platform.platform_direction`), the motion the platform could make with the
 motors locked. ``A^T lambda =
 -w_net`` has a bounded solution as ``sigma_p -> 0`` only if ``v . w_net -> 0`` (the net
 wrench lies in the range of ``D_p phi^T``, the consistency condition); otherwise
@@ -27,7 +27,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from sccli.core import sc
+from sccli.core import platform, sc
 from sccli.dynamics import torques as tq
 from sccli.dynamics.rates import flow_acceleration, tangent_rate
 from sccli.motion.controller import sc_rate
@@ -91,7 +91,7 @@ class Verdict:
 
 def platform_measure(lin: sc.Linearization):
     """``(sigma_p, v)`` at one point (no batch axis): the platform measure and singular twist."""
-    return float(sc.platform_measures(lin)[0]), sc.platform_direction(lin).twist
+    return float(platform.platform_measures(lin)[0]), platform.platform_direction(lin).twist
 
 
 def state_at(mechanism, path, run, t: float, q: np.ndarray):

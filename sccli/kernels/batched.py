@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from sccli.core import sc
+from sccli.core import platform, sc
 from sccli.kernels import policy
 
 #: Fewest points for which the compiled batch beats numpy's batched calls.
@@ -79,7 +79,7 @@ def measures(lin):
         np.asarray(lin.actuator_scale, dtype=float), theta, s_chain, s, nu,
     )  # fmt: skip
     p, p_det = np.empty(count), np.empty(count)
-    dp_hat = np.ascontiguousarray(sc.platform_matrix(lin), dtype=float)
+    dp_hat = np.ascontiguousarray(platform.platform_matrix(lin), dtype=float)
     compiled.platform(dp_hat, p, p_det)
     return sc.Measures(theta, None, s_chain, s, nu, p, p_det)
 
@@ -97,7 +97,7 @@ def _floats(x):
 
 
 def platform_measures(lin):
-    """``(p, p_det)`` of :func:`sccli.core.sc.platform_measures` at one point, or None."""
+    """``(p, p_det)`` of :func:`sccli.core.platform.platform_measures` at one point, or None."""
     if not (loaded() and lin.eta.ndim == 1):
         return None
     from sccli.kernels import compiled

@@ -226,7 +226,7 @@ def determinant(a):
 
 @njit(cache=True)
 def platform(dp_hat, p, p_det):
-    """The platform measures of :func:`sccli.core.sc.platform_measures` at ``N`` points from
+    """The platform measures of :func:`sccli.core.platform.platform_measures` at ``N`` points from
     ``dp_hat (N, n, dof)``: ``p`` the smallest singular value, ``p_det`` the determinant when
     square; NaN where an entry is not finite (and ``p_det`` NaN unless ``n = dof``)."""
     for k in range(dp_hat.shape[0]):
@@ -235,9 +235,9 @@ def platform(dp_hat, p, p_det):
 
 @njit(cache=True)
 def platform_one(d_pose, w):
-    """``(p, p_det)`` of :func:`sccli.core.sc.platform_measures` at one point from the raw
+    """``(p, p_det)`` of :func:`sccli.core.platform.platform_measures` at one point from the raw
     ``D_p phi (n, dof)`` and the twist weights (the row-normalised, weighted matrix of
-    :func:`sccli.core.sc.platform_matrix` is formed here)."""
+    :func:`sccli.core.platform.platform_matrix` is formed here)."""
     n, dof = d_pose.shape
     dp_hat = np.empty((n, dof))
     for i in range(n):
