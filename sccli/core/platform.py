@@ -32,6 +32,8 @@ def platform_measures(lin: Linearization, row: np.ndarray | None = None):
     ``row``: the row norms ``|D_p phi_i|`` if already computed. Both are NaN where ``D_p phi``
     has a non-finite entry; ``p_det`` is NaN unless ``n = dof``.
     """
+    if lin.known_measures is not None:
+        return lin.known_measures.p, lin.known_measures.p_det
     from sccli.kernels.batched import platform_measures as compiled_platform
 
     fast = compiled_platform(lin)

@@ -65,6 +65,11 @@ class Linearization:
     d_pose : ndarray, shape (..., n, dof)
     tangent : ndarray, shape (..., dof)
         ``gamma'(s)``, the twist per unit ``s``.
+    known_nu : ndarray or None
+        ``nu`` when it was computed with the rest (the compiled kernels evaluate one point
+        in one call: :func:`sccli.kernels.trace.linearization`); :meth:`nu` returns it.
+    known_measures : Measures or None
+        The same for :func:`measures` (and the platform measures).
     """
 
     q: np.ndarray
@@ -76,6 +81,8 @@ class Linearization:
     diagonal: bool
     twist_weights: np.ndarray
     actuator_scale: np.ndarray
+    known_nu: np.ndarray | None = field(default=None, repr=False, compare=False)
+    known_measures: Measures | None = field(default=None, repr=False, compare=False)
 
     @property
     def n(self) -> int:
@@ -94,6 +101,8 @@ class Linearization:
     def nu(self) -> np.ndarray:
         """Null space function, shape ``(..., n+1)``; the O(n) form when diagonal (one point
         compiled when numba is loaded: :func:`sccli.kernels.batched.null_space`)."""
+        if self.known_nu is not None:
+            return self.known_nu
         if self.diagonal:
             from sccli.kernels.batched import null_space as compiled_null_space
 
@@ -212,6 +221,8 @@ def measures(lin: Linearization) -> Measures:
     A large diagonal batch goes to the compiled kernel when numba is already loaded
     (:func:`sccli.kernels.batched.measures`, the same numbers to about 1e-15).
     """
+    if lin.known_measures is not None:
+        return lin.known_measures
     from sccli.kernels.batched import measures as compiled_measures
 
     fast = compiled_measures(lin)

@@ -57,11 +57,17 @@ def linearization(m: Model, mechanism, path, q) -> sc.Linearization:
 
     q = np.asarray(q, dtype=float)
     n, w, scale = m.n, m.weights, m.scale
-    if q.ndim == 1:  # one point: no batch axes to build
-        eta, js, d = np.empty(n), np.empty(n), np.empty(n)
-        d_pose = np.empty((n, len(m.tangent)))
-        compiled.linearize_one(m.chains, m.u, q, eta, js, d, d_pose)
-        return sc.Linearization(q, eta, js, d, d_pose, m.tangent, True, w, scale)
+    if q.ndim == 1:  # one point: everything the location loops ask, in one call
+        dof = len(m.tangent)
+        buf = np.empty(n * (dof + 6) + 5)  # few arguments: numba's dispatch checks each
+        compiled.evaluate_one(m.chains, m.u, q, m.tangent, w, scale, buf)
+        eta, js, d = buf[:n], buf[n : 2 * n], buf[2 * n : 3 * n]
+        nu = buf[3 * n : 4 * n + 1]
+        meas = buf[4 * n + 1 : 6 * n + 5]
+        d_pose = buf[6 * n + 5 :].reshape(n, dof)
+        s, nu_m, p, p_det = meas[2 * n :]
+        known = sc.Measures(meas[:n], None, meas[n : 2 * n], s, nu_m, p, p_det)
+        return sc.Linearization(q, eta, js, d, d_pose, m.tangent, True, w, scale, nu, known)
     flat = np.ascontiguousarray(q.reshape(-1, q.shape[-1]))
     count = len(flat)
     eta, js, d = np.empty((count, n)), np.empty((count, n)), np.empty((count, n))

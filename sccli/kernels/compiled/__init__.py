@@ -25,7 +25,7 @@ from sccli.kernels.compiled.field import (
     rk4,
     smoothstep5,
 )
-from sccli.kernels.compiled.linear import linearize, linearize_one
+from sccli.kernels.compiled.linear import evaluate_one, linearize, linearize_one
 from sccli.kernels.compiled.measure import (
     determinant,
     measures_diagonal,
@@ -39,6 +39,7 @@ from sccli.kernels.compiled.measure import (
 
 __all__ = [
     "DIVISION", "DOMAIN", "NONFINITE", "OK", "STOPPED", "bordered_newton", "determinant",
+    "evaluate_one",
     "field", "linearize", "linearize_one", "measures_diagonal", "measures_one", "newton",
     "null_space_one", "platform", "platform_one", "point", "profile", "profiles", "rate",
     "rates", "residual", "rk4", "sigma_min", "sigma_min_diagonal", "smoothstep5",

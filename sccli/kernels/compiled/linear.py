@@ -7,6 +7,7 @@ import math
 
 from numba import njit
 
+from sccli.kernels.compiled.measure import measures_one, null_space_one
 from sccli.kernels.model import ARM, HALF_ROD2, POSE, PRISMATIC
 
 
@@ -60,3 +61,19 @@ def linearize(chains, u, q, eta, js, d, d_pose):
     """:func:`linearize_one` at ``N`` points ``q (N, n+1)``."""
     for k in range(q.shape[0]):
         linearize_one(chains, u, q[k], eta[k], js[k], d[k], d_pose[k])
+
+
+@njit(cache=True)
+def evaluate_one(chains, u, q, tangent, w, scale, buf):
+    """Everything the location loops ask of one point, in one call, into ``buf`` (one array:
+    numba checks each argument of a call) as ``eta, j_s, d (n each), nu (n + 1)``, the
+    measures ``(2n + 4)`` of :func:`~sccli.kernels.compiled.measure.measures_one` and
+    ``D_p phi (n * dof)``: :func:`linearize_one`, then
+    :func:`~sccli.kernels.compiled.measure.null_space_one` and ``measures_one``."""
+    n, dof = chains.shape[0], len(tangent)
+    eta, js, d = buf[:n], buf[n : 2 * n], buf[2 * n : 3 * n]
+    nu, out = buf[3 * n : 4 * n + 1], buf[4 * n + 1 : 6 * n + 5]
+    d_pose = buf[6 * n + 5 :].reshape(n, dof)
+    linearize_one(chains, u, q, eta, js, d, d_pose)
+    null_space_one(js, d, nu)
+    measures_one(d_pose, tangent, js, d, w, scale, out)
