@@ -339,3 +339,26 @@ def test_non_finite_d_p_phi_gives_nan_measures_not_an_exception(paper):
     bad[1, 0, 0] = np.inf
     p, p_det = platform.platform_measures(dataclasses.replace(lin, d_pose=bad))
     assert np.isfinite(p[0]) and np.isfinite(p_det[0]) and np.isnan(p[1]) and np.isnan(p_det[1])
+
+
+def test_scp_show_reports_a_platform_singularity_where_the_rods_are_collinear(paper):
+    """At each P point of the paper's run (rods collinear: the test's own rod vectors have a
+    zero cross product) ``scp show``'s report names P with the singular direction; at the
+    start, where the rods are not collinear, it says D_p phi keeps full rank."""
+    from sccli.core.point import describe_point
+
+    sc_, result = paper
+    for e in p_events(result):
+        p = sc_.path.gamma(e.s)
+        r, _ = rods(sc_.mechanism, p, e.theta)
+        assert abs(cross(r[0], r[1])) <= 1e-9 * np.linalg.norm(r[0]) * np.linalg.norm(r[1])
+        report = describe_point(sc_.mechanism, sc_.path, e.q).to_dict()
+        assert report["platform"]["kind"] == "P" and not report["platform"]["near"]
+        assert report["platform"]["measure"] == pytest.approx(report["p"]) and report["p"] < 1e-6
+        twist = np.array(report["platform"]["direction"])
+        # the locked platform can move across both (collinear) rods: twist . r_i = 0
+        assert abs(twist @ r[0]) <= 1e-6 * np.linalg.norm(r[0])
+    start = describe_point(sc_.mechanism, sc_.path, sc_.q0).to_dict()
+    assert start["platform"] is None and "keeps full rank" in start["platform_reason"]
+    r, _ = rods(sc_.mechanism, sc_.path.gamma(sc_.q0[0]), sc_.q0[1:])
+    assert abs(cross(r[0], r[1])) > 0.1 * np.linalg.norm(r[0]) * np.linalg.norm(r[1])

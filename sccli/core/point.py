@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sccli.core import sc
+from sccli.core import platform, sc
 
 
 @dataclass(frozen=True)
@@ -24,6 +24,14 @@ class PointReport:
     passive : ndarray, shape (n,)
         Passive elbow angles (rad).
     point_class : sc.PointClass
+        S1-S4 (or regular), from the velocity relation.
+    platform_class : sc.PointClass or None
+        ``P`` or near-``P`` when ``D_p phi`` (nearly) loses rank there
+        (:func:`sccli.core.platform.platform_point`), else None.
+    p : float
+        The platform measure (smallest singular value of the row-normalised ``D_p phi``).
+    near_tol : float
+        The near tolerance the classes were decided with.
     """
 
     q: np.ndarray
@@ -34,6 +42,9 @@ class PointReport:
     modes: np.ndarray
     passive: np.ndarray
     point_class: sc.PointClass
+    platform_class: sc.PointClass | None
+    p: float
+    near_tol: float
 
     def to_dict(self) -> dict:
         pc = self.point_class
@@ -55,7 +66,26 @@ class PointReport:
                 "chains": list(pc.chains),
                 "measures": pc.values,
             },
+            "p": self.p,
+            **self._platform(),
         }
+
+    def _platform(self) -> dict:
+        pc = self.platform_class
+        if pc is None:
+            reason = (
+                f"D_p phi keeps full rank: p = {self.p:.3g} is at least the near tolerance"
+                f" {self.near_tol:g}"
+                if np.isfinite(self.p)
+                else "p is not finite here"
+            )
+            if np.isfinite(self.p) and self.p < self.near_tol:
+                reason = "nu = 0 here: the point is Type B (see classification), not P"
+            return {"platform": None, "platform_reason": reason}
+        return {"platform": {
+            "kind": pc.kind, "label": pc.label, "near": pc.near, "measure": pc.measure,
+            "chains": list(pc.chains), **sc.platform_fields(pc),
+        }}  # fmt: skip
 
 
 def describe_point(mechanism, path, q, tol: float = sc.TOL, near_tol: float = sc.NEAR_TOL):
@@ -72,4 +102,7 @@ def describe_point(mechanism, path, q, tol: float = sc.TOL, near_tol: float = sc
         modes=mechanism.modes(pose, q[1:]),
         passive=mechanism.passive(pose, q[1:]),
         point_class=sc.classify_point(lin, tol, near_tol),
+        platform_class=platform.platform_point(lin, tol, near_tol),
+        p=float(sc.measures(lin).p),
+        near_tol=near_tol,
     )

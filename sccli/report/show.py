@@ -80,6 +80,13 @@ def render_point(report, title: str, caption: str = "", width: int = 80):
     )
     summary.append("classification: ")
     summary.append_text(classification_text(report.point_class))
+    summary.append("\nplatform: ")
+    if report.platform_class is None:
+        summary.append(f"D_p phi regular (p = {report.p:.3g})", style="green")
+    else:
+        summary.append_text(classification_text(report.platform_class))
+        direction = report.platform_class.direction
+        summary.append(f"\n  singular direction (twist): {vector(direction)}")
     return Group(chains.render(width), jac.render(width), summary)
 
 
