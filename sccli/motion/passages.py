@@ -76,13 +76,20 @@ def hermite(t, q, qdot, k: int, tau: float):
     """Cubic Hermite interpolant on ``[t_k, t_k+1]`` at ``tau``: ``(q, qdot)``."""
     h = t[k + 1] - t[k]
     x = (tau - t[k]) / h
-    h00, h10 = 2 * x**3 - 3 * x**2 + 1, x**3 - 2 * x**2 + x
-    h01, h11 = -2 * x**3 + 3 * x**2, x**3 - x**2
-    val = h00 * q[k] + h10 * h * qdot[k] + h01 * q[k + 1] + h11 * h * qdot[k + 1]
+    val = hermite_value(t, q, qdot, k, tau)
     d00, d10 = (6 * x**2 - 6 * x) / h, 3 * x**2 - 4 * x + 1
     d01, d11 = (-6 * x**2 + 6 * x) / h, 3 * x**2 - 2 * x
     der = d00 * q[k] + d10 * qdot[k] + d01 * q[k + 1] + d11 * qdot[k + 1]
     return val, der
+
+
+def hermite_value(t, q, qdot, k: int, tau: float):
+    """The value alone of :func:`hermite` (what the location loops evaluate)."""
+    h = t[k + 1] - t[k]
+    x = (tau - t[k]) / h
+    h00, h10 = 2 * x**3 - 3 * x**2 + 1, x**3 - 2 * x**2 + x
+    h01, h11 = -2 * x**3 + 3 * x**2, x**3 - x**2
+    return h00 * q[k] + h10 * h * qdot[k] + h01 * q[k + 1] + h11 * h * qdot[k + 1]
 
 
 def find_passages(
@@ -114,14 +121,17 @@ def raw_passages(
         m = sc.measures(lin)
     nu0 = lin.nu()[:, 0]
 
+    def interval(tau):
+        return min(max(int(np.searchsorted(t, tau, side="right")) - 1, 0), len(t) - 2)
+
     def at(tau):
-        k = min(max(int(np.searchsorted(t, tau, side="right")) - 1, 0), len(t) - 2)
-        return hermite(t, q, qdot, k, tau)
+        return hermite(t, q, qdot, interval(tau), tau)
 
     def param(lo, hi):
         return locate.Param(
-            lambda tau: at(tau)[0], lambda x: sc.linearize(mechanism, path, x), lo, hi
-        )
+            lambda tau: hermite_value(t, q, qdot, interval(tau), tau),
+            lambda x: sc.linearize(mechanism, path, x), lo, hi,
+        )  # fmt: skip
 
     found = []
     for k in _from(np.flatnonzero(nu0[:-1] * nu0[1:] <= 0), first):
