@@ -22,32 +22,36 @@ OK, DIVISION, DOMAIN, NONFINITE, STOPPED = 0, 1, 2, 3, 4
 
 
 @njit(cache=True, inline="always")
+def chain(chains, u, s, th, i):
+    """Chain ``i`` at path parameter ``s`` and actuator coordinate ``th``: its rod vector
+    ``r = (rx, ry, rz)``, ``eta_i``, ``j_s,i`` and ``d_ii`` (the formulas of
+    :mod:`sccli.motion.kernels`; elements indexed directly, no array views)."""
+    if chains[i, PRISMATIC] != 0.0:
+        rx = chains[i, 0] + s * u[0]
+        ry = chains[i, 1] + s * u[1]
+        rz = chains[i, 2] + s * u[2]
+        eta = 0.5 * (rx * rx + ry * ry + rz * rz - th * th)
+        return rx, ry, rz, eta, rx * u[0] + ry * u[1] + rz * u[2], -th
+    cs, sn = math.cos(th), math.sin(th)
+    ex = cs * chains[i, 3] + sn * chains[i, 6]
+    ey = cs * chains[i, 4] + sn * chains[i, 7]
+    ez = cs * chains[i, 5] + sn * chains[i, 8]
+    arm = chains[i, ARM]
+    rx = chains[i, 0] + s * u[0] - arm * ex
+    ry = chains[i, 1] + s * u[1] - arm * ey
+    rz = chains[i, 2] + s * u[2] - arm * ez
+    eta = 0.5 * (rx * rx + ry * ry + rz * rz) - chains[i, HALF_ROD2]
+    cx, cy, cz = ey * rz - ez * ry, ez * rx - ex * rz, ex * ry - ey * rx
+    d = -arm * (chains[i, 9] * cx + chains[i, 10] * cy + chains[i, 11] * cz)
+    return rx, ry, rz, eta, rx * u[0] + ry * u[1] + rz * u[2], d
+
+
+@njit(cache=True, inline="always")
 def point(chains, u, q, eta, js, d):
     """``eta``, ``j_s`` and the diagonal of ``D_theta phi`` at ``q = (s, theta)`` (in place;
-    elements indexed directly, no array views: this is the RK4 loop's innermost call)."""
-    s = q[0]
+    the RK4 loop's innermost call)."""
     for i in range(chains.shape[0]):
-        th = q[1 + i]
-        if chains[i, PRISMATIC] != 0.0:
-            rx = chains[i, 0] + s * u[0]
-            ry = chains[i, 1] + s * u[1]
-            rz = chains[i, 2] + s * u[2]
-            eta[i] = 0.5 * (rx * rx + ry * ry + rz * rz - th * th)
-            js[i] = rx * u[0] + ry * u[1] + rz * u[2]
-            d[i] = -th
-            continue
-        cs, sn = math.cos(th), math.sin(th)
-        ex = cs * chains[i, 3] + sn * chains[i, 6]
-        ey = cs * chains[i, 4] + sn * chains[i, 7]
-        ez = cs * chains[i, 5] + sn * chains[i, 8]
-        arm = chains[i, ARM]
-        rx = chains[i, 0] + s * u[0] - arm * ex
-        ry = chains[i, 1] + s * u[1] - arm * ey
-        rz = chains[i, 2] + s * u[2] - arm * ez
-        eta[i] = 0.5 * (rx * rx + ry * ry + rz * rz) - chains[i, HALF_ROD2]
-        js[i] = rx * u[0] + ry * u[1] + rz * u[2]
-        cx, cy, cz = ey * rz - ez * ry, ez * rx - ex * rz, ex * ry - ey * rx
-        d[i] = -arm * (chains[i, 9] * cx + chains[i, 10] * cy + chains[i, 11] * cz)
+        _, _, _, eta[i], js[i], d[i] = chain(chains, u, q[0], q[1 + i], i)
 
 
 @njit(cache=True, inline="always")

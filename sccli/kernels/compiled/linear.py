@@ -3,41 +3,24 @@ and ``D_p phi``) at one or many points, compiled."""
 
 from __future__ import annotations
 
-import math
-
 from numba import njit
 
+from sccli.kernels.compiled.field import chain
 from sccli.kernels.compiled.measure import measures_one, null_space_one
-from sccli.kernels.model import ARM, HALF_ROD2, POSE, PRISMATIC
+from sccli.kernels.model import POSE
 
 
 @njit(cache=True)
 def linearize_one(chains, u, q, eta, js, d, d_pose):
-    """:func:`point` at ``q (n+1,)`` into ``eta, js, d (n,)`` (the same formulas, sharing the
-    rod vectors), and the rows of ``D_p phi`` on
-    the twist into ``d_pose (n, dof)``: the rod vector ``r_i`` (its first ``dof`` components)
-    on a point platform, ``(r_i, (R a_i) x r_i)`` on a pose platform (planar: the z component
+    """``eta, js, d (n,)`` at ``q (n+1,)`` as :func:`~sccli.kernels.compiled.field.point`
+    (:func:`~sccli.kernels.compiled.field.chain`), and the rows of ``D_p phi`` on the twist
+    into ``d_pose (n, dof)``: the rod vector ``r_i`` (its first ``dof`` components) on a
+    point platform, ``(r_i, (R a_i) x r_i)`` on a pose platform (planar: the z component
     of the cross product; :mod:`sccli.mechanisms.platforms`)."""
     dof = d_pose.shape[1]
-    s = q[0]
     for i in range(chains.shape[0]):
         c = chains[i]
-        th = q[1 + i]
-        if c[PRISMATIC] != 0.0:
-            rx, ry, rz = c[0] + s * u[0], c[1] + s * u[1], c[2] + s * u[2]
-            eta[i] = 0.5 * (rx * rx + ry * ry + rz * rz - th * th)
-            d[i] = -th
-        else:
-            cs, sn = math.cos(th), math.sin(th)
-            ex, ey, ez = cs * c[3] + sn * c[6], cs * c[4] + sn * c[7], cs * c[5] + sn * c[8]
-            arm = c[ARM]
-            rx = c[0] + s * u[0] - arm * ex
-            ry = c[1] + s * u[1] - arm * ey
-            rz = c[2] + s * u[2] - arm * ez
-            eta[i] = 0.5 * (rx * rx + ry * ry + rz * rz) - c[HALF_ROD2]
-            cx, cy, cz = ey * rz - ez * ry, ez * rx - ex * rz, ex * ry - ey * rx
-            d[i] = -arm * (c[9] * cx + c[10] * cy + c[11] * cz)
-        js[i] = rx * u[0] + ry * u[1] + rz * u[2]
+        rx, ry, rz, eta[i], js[i], d[i] = chain(chains, u, q[0], q[1 + i], i)
         if c[POSE] == 0.0:
             d_pose[i, 0] = rx
             if dof > 1:
