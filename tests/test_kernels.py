@@ -95,9 +95,12 @@ def test_compiled_point_equals_linearize(name, s_value, seed):
     curve = Curve(s.mechanism, s.path, q)
     lin = CompiledCurve(curve, m).lin(curve.to_u(q))
     np.testing.assert_allclose(lin.d_pose, ref.d_pose, rtol=0, atol=AGREE)
-    mine = sc.measures(lin)
+    mine = sc.measures(lin)  # computed with the linearization, in the same compiled call
+    assert lin.known_measures is mine and lin.known_nu is not None
     for field in ("theta", "s_chain", "nu", "p", "p_det"):
         np.testing.assert_allclose(getattr(mine, field), getattr(theirs, field), atol=AGREE)
+    np.testing.assert_allclose(lin.nu(), ref.nu(), rtol=0, atol=AGREE)
+    assert platform.platform_measures(lin) == (mine.p, mine.p_det)
     eta_u, jac = CompiledCurve(curve, m).residual(curve.to_u(q))
     np.testing.assert_allclose(jac, ref.jacobian() / curve.scale, rtol=0, atol=AGREE)
 
