@@ -1,12 +1,24 @@
-"""Shared fixtures: the paper's five-bar and helpers to build mechanisms and paths."""
+"""Shared fixtures: the paper's five-bar and helpers to build mechanisms and paths.
+
+Property tests (hypothesis) are derandomised, so a CI run passes or fails the same way every
+time; ``HYPOTHESIS_PROFILE=explore pytest`` draws fresh examples (and reports any it finds
+as a reproducible failing example to add as a plain test).
+"""
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 import pytest
+from hypothesis import settings
 
 from sccli.core.paths import line_from_angle
 from sccli.mechanisms import Mechanism, PlanarRotaryRod, PointPlatform
+
+settings.register_profile("ci", derandomize=True, database=None)
+settings.register_profile("explore", derandomize=False)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
 
 A, L, M = 1.0, 1.0, 1.12  # paper section 6.1: a_i = l_i = 1 m, m_i = 1.12 m
 

@@ -129,3 +129,12 @@ def test_fminbound_stops_after_maxfun_and_refuses_bad_bounds():
         fminbound(lambda x: x, 1.0, 0.0)
     with pytest.raises(ValueError):
         fminbound(lambda x: x, 0.0, math.inf)
+
+
+def test_brentq_steps_over_an_underflowing_interpolation_as_scipy_does():
+    """Found by hypothesis: products of values near 1e-240 underflow to a zero denominator in
+    the inverse quadratic step; scipy (C) then gets inf and bisects, and so must we."""
+    f = np.polynomial.Polynomial([-7.600477604927998e-249, 0.0, 5.719576295150654e-231])
+    ours = brentq(f, 0.0, 1.0, xtol=1e-13)
+    assert ours == scipy_brentq(f, 0.0, 1.0, xtol=1e-13)
+    assert abs(ours - np.sqrt(7.600477604927998e-249 / 5.719576295150654e-231)) <= 1e-12

@@ -82,13 +82,11 @@ def track_many(scenarios: Sequence, *, progress: Callable[[int], None] | None = 
     A batch long enough to pay for loading numba runs every case its kernels cover compiled
     (the same samples as the float loop, to 1e-12, tested).
     """
-    from sccli.kernels.integrate import NUMPY_STEP_COST
     from sccli.kernels.policy import warm
-    from sccli.motion.integrate import steps
     from sccli.motion.track import track
 
     scenarios = list(scenarios)
-    warm(sum(_steps(s, steps) * NUMPY_STEP_COST for s in scenarios))  # numba loads once
+    warm(sum(_numpy_seconds(s) for s in scenarios))  # numba loads once
 
     def one(sc_):
         tol, near_tol = sc_.tolerances
@@ -97,10 +95,12 @@ def track_many(scenarios: Sequence, *, progress: Callable[[int], None] | None = 
     return _run(scenarios, one, progress)
 
 
-def _steps(sc_, steps) -> float:
-    """Chain-steps of a case's RK4 run (0 when the case is broken)."""
+def _numpy_seconds(sc_) -> float:
+    """The float loop's estimated seconds for a case's run (0 when the case is broken)."""
+    from sccli.kernels.integrate import numpy_seconds
+
     try:
-        return steps(sc_.track_settings.duration, sc_.track_settings.rate)[0] * sc_.mechanism.n
+        return numpy_seconds(sc_.mechanism, sc_.path, sc_.track_settings)
     except Exception:  # a broken case fails in its own run, not here
         return 0.0
 

@@ -68,11 +68,11 @@ def brentq(
             return xcur
         if abs(spre) > delta and abs(fcur) < abs(fpre):
             if xpre == xblk:  # interpolate (secant)
-                stry = -fcur * (xcur - xpre) / (fcur - fpre)
+                stry = _ratio(-fcur * (xcur - xpre), fcur - fpre)
             else:  # extrapolate (inverse quadratic)
                 dpre = (fpre - fcur) / (xpre - xcur)
                 dblk = (fblk - fcur) / (xblk - xcur)
-                stry = -fcur * (fblk * dblk - fpre * dpre) / (dblk * dpre * (fblk - fpre))
+                stry = _ratio(-fcur * (fblk * dblk - fpre * dpre), dblk * dpre * (fblk - fpre))
             if 2 * abs(stry) < min(abs(spre), 3 * abs(sbis) - delta):
                 spre, scur = scur, stry  # a good short step
             else:
@@ -83,6 +83,15 @@ def brentq(
         xcur += scur if abs(scur) > delta else (delta if sbis > 0 else -delta)
         fcur = float(f(xcur))
     raise RuntimeError(f"brentq: no convergence after {maxiter} iterations (x = {xcur!r})")
+
+
+def _ratio(num: float, den: float) -> float:
+    """``num / den`` as C computes it (scipy's brentq is C): ``inf`` or NaN for a zero
+    denominator (underflowed products of tiny values), which the step test then rejects for a
+    bisection step, instead of Python's ZeroDivisionError."""
+    if den == 0:
+        return math.nan if num == 0 else math.copysign(math.inf, num) * math.copysign(1.0, den)
+    return num / den
 
 
 def fminbound(

@@ -245,12 +245,24 @@ def measures(lin: Linearization) -> Measures:
     # row that vanishes (S3: j_s,i = 0 and d_ii = 0) keeps vanishing, so sigma_min -> 0 there.
     jt_rows = np.abs(jt_hat) if lin.diagonal else np.linalg.norm(jt_hat, axis=-1)
     aug = aug / np.sqrt(1.0 + jt_rows**2)[..., None]
-    sigma_min = _svd(aug)[0][..., -1]
+    sigma_min = _singular_values(aug)[..., -1]
     s_chain = np.abs(js_hat)
     from sccli.core.platform import platform_measures
 
     p, p_det = platform_measures(lin, row)
     return Measures(theta, null, s_chain, s_chain.max(axis=-1), sigma_min, p, p_det)
+
+
+def _singular_values(a: np.ndarray) -> np.ndarray:
+    """Singular values (descending) alone of a stack of matrices (no ``U``, ``V^T``); NaN for
+    a matrix with a non-finite entry."""
+    finite = np.isfinite(a).all(axis=(-2, -1))
+    if finite.all():
+        return np.linalg.svd(a, compute_uv=False)
+    sv = np.full(a.shape[:-2] + (min(a.shape[-2:]),), np.nan)
+    if finite.any():
+        sv[finite] = np.linalg.svd(a[finite], compute_uv=False)
+    return sv
 
 
 def _svd(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

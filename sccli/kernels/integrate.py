@@ -13,8 +13,12 @@ import numpy as np
 from sccli.kernels.model import model, packed_profile
 from sccli.motion.integrate import Integration, steps
 
-#: Seconds the plain-float RK4 loop spends per step and chain (measured; for the policy).
+#: Seconds a float-loop run costs per RK4 step and chain (measured; for the policy): the
+#: composed field of :func:`sccli.motion.controller.sc_field`, and a fused one
+#: (:mod:`sccli.motion.fused`; with the post-processing numba would also speed up; whole
+#: ``scp track five_bar_paper`` processes break even at a run of 70-80 s).
 NUMPY_STEP_COST = 1.5e-5
+FUSED_STEP_COST = 6e-6
 #: Samples per chunk.
 CHUNK = 8192
 
@@ -72,6 +76,14 @@ class CompiledChunks:
             self.message = f"integration failed at t = {k * h:.6g} s: {_MESSAGES[code]}"
 
 
+def numpy_seconds(mechanism, path, settings) -> float:
+    """The float loop's estimated seconds for a run of ``settings`` (for the policy)."""
+    from sccli.motion.fused import fused
+
+    cost = FUSED_STEP_COST if fused(mechanism, path) else NUMPY_STEP_COST
+    return steps(settings.duration, settings.rate)[0] * mechanism.n * cost
+
+
 def run_range(stop) -> tuple[float, float]:
     """The ``s_range`` a ``stop`` callback of :func:`sccli.motion.track` checks (``bounds``)."""
     return getattr(stop, "bounds", (-np.inf, np.inf))
@@ -95,8 +107,7 @@ def compiled_rk4_chunks(mechanism, path, q0, run, stop=None, progress=None, chun
     if run.integrator != "rk4":
         return None
     m, prof = model(mechanism, path), packed_profile(run.b)
-    n_steps = steps(run.duration, run.rate)[0]
-    if m is None or prof is None or not use_compiled(n_steps * m.n * NUMPY_STEP_COST):
+    if m is None or prof is None or not use_compiled(numpy_seconds(mechanism, path, run)):
         return None
     return CompiledChunks(m, prof, q0, run, stop, progress, chunk)
 

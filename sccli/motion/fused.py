@@ -100,12 +100,20 @@ FUSED = {
 }
 
 
+def _key(mechanism, path) -> tuple:
+    return (mechanism.kind, mechanism.platform.name, getattr(path, "kind", ""), mechanism.n)
+
+
+def fused(mechanism, path) -> bool:
+    """A :data:`FUSED` field covers ``mechanism`` on ``path``."""
+    return mechanism.diagonal and _key(mechanism, path) in FUSED
+
+
 def closed_loop(mechanism, path, profile, gain, normalize: bool, fast: bool = True):
     """The field ``f(t, q)`` of eq. 19 for an integrator: a :data:`FUSED` one where it
     covers the mechanism and path (and ``fast``), else :func:`sc_field` of
     :func:`point_kernel` (``fast=False``: of the generic kernel)."""
-    key = (mechanism.kind, mechanism.platform.name, getattr(path, "kind", ""), mechanism.n)
-    builder = FUSED.get(key) if fast and mechanism.diagonal else None
+    builder = FUSED.get(_key(mechanism, path)) if fast and mechanism.diagonal else None
     if builder is not None:
         return builder(mechanism, path, profile, gain, normalize)
     kernel = point_kernel(mechanism, path, fast)

@@ -108,11 +108,9 @@ def kernel_mode(run: str, scenario, cases: int) -> str:
 
         work = CLASSIFY_COST * scenario.mechanism.n
     else:
-        from sccli.kernels.integrate import NUMPY_STEP_COST
-        from sccli.motion.integrate import steps
+        from sccli.kernels.integrate import numpy_seconds
 
-        settings = scenario.track_settings
-        work = steps(settings.duration, settings.rate)[0] * scenario.mechanism.n * NUMPY_STEP_COST
+        work = numpy_seconds(scenario.mechanism, scenario.path, scenario.track_settings)
     return "numba" if pays(work * cases) else "numpy"
 
 
