@@ -51,7 +51,10 @@ def test_track_figures(tmp_path, captured):
     assert hist["legends"][1] == ["$d_{11}$", "$d_{22}$"]
     # the chain numbers sit above the top axes, outside the data
     above = [t for t in hist["texts"] if t[2] == ("data", "axes fraction")]
-    assert [t[0] for t in above] == ["2", "1", "P", "S2", "P", "2", "1"]
+    assert [t[0] for t in above] == ["2", "1", "P", "near-S2", "P", "2", "1"]
+    # a kind written above a line is written the same way in the legend (near-S2, not S2)
+    kinds = {entry.split(" ")[0] for entry in hist["legends"][0]}
+    assert {t[0] for t in above if not t[0].isdigit()} <= kinds
     assert all(t[1][1] == 1.0 for t in above)
     assert captured["errors"]["ylabels"] == [r"$|\eta_i|$ (m$^2$)"]
     assert captured["errors"]["legends"][0][:2] == [r"$|\eta_{1}|$", r"$|\eta_{2}|$"]

@@ -191,7 +191,8 @@ def _mark_times(axes, events, label_axis=0) -> list:
         for ax in axes:
             ax.axvline(ev["t"], color=color, ls=ls, lw=1.0)
         label = style.event_label(ev)
-        chains = ",".join(map(str, ev["chains"])) if ev["kind"] in style.CHAIN_KINDS else ev["kind"]
+        kind = f"near-{ev['kind']}" if ev["near"] else ev["kind"]  # as the legend writes it
+        chains = ",".join(map(str, ev["chains"])) if ev["kind"] in style.CHAIN_KINDS else kind
         if clusters and ev["t"] - clusters[-1][0] < 0.01 * span:
             clusters[-1][1].append(chains)
         else:
