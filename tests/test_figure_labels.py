@@ -91,3 +91,29 @@ def test_titles_keep_the_path_only_when_it_fits():
     assert style.title(sc_.mechanism, sc_.path, "time histories (Fig. 7)") == (
         "time histories (Fig. 7): five_bar_paper"
     )
+
+
+def test_close_labels_above_event_lines_take_a_second_row_and_the_title_clears_them():
+    """The paper run's P, near-S2, P lines are 0.5 s apart: their texts would overlap in one
+    row. Each row keeps its texts apart (at the estimated width of 0.6 em per character), lone
+    labels stay in the first row, and the title is padded above the highest row."""
+    from sccli.report.figures_track import LABEL_SIZE, _levels, title_pad
+
+    fig, axes = style.new_figure(1, 1, size=(8.0, 3.0))
+    ax = axes[0, 0]
+    ax.plot([0.0, 14.0], [0.0, 1.0])
+    labels = [(0.59, "2"), (3.98, "1"), (4.87, "P"), (5.61, "near-S2"), (6.13, "P"), (7.36, "2")]
+    levels = _levels(ax, labels)
+    width_pt = ax.get_position().width * fig.get_figwidth() * 72
+    per_pt = 14.0 / width_pt
+    for row in (0, 1):
+        spans = [(t - 0.3 * len(x) * LABEL_SIZE * per_pt, t + 0.3 * len(x) * LABEL_SIZE * per_pt)
+                 for (t, x), lv in zip(labels, levels, strict=True) if lv == row]  # fmt: skip
+        assert all(a[1] < b[0] for a, b in zip(spans, spans[1:], strict=False)), (row, spans)
+    assert levels[:2] == [0, 0] and levels[-1] == 0 and 1 in levels
+    assert title_pad(ax) == 12.0  # nothing drawn yet
+    for (t, text), level in zip(labels, levels, strict=True):
+        ax.annotate(text, (t, 1.0), xycoords=("data", "axes fraction"),
+                    xytext=(0, 2 + 9 * level), textcoords="offset points")  # fmt: skip
+    assert title_pad(ax) >= 2 + 9 + LABEL_SIZE
+    style.pyplot().close(fig)

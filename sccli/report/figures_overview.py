@@ -13,7 +13,7 @@ import numpy as np
 from sccli.core import sc, workspace
 from sccli.report import style
 from sccli.report.figures_mechanism import draw_mechanism
-from sccli.report.figures_track import _kind_lines, _mark_times, _save, event_dicts
+from sccli.report.figures_track import _kind_lines, _mark_times, _save, event_dicts, title_pad
 from sccli.report.map_plot import zero_contour
 
 
@@ -47,7 +47,7 @@ def plot_overview(mechanism, path, run, out, fmt=None, title=None, count=14, res
     top.legend(handles=_kind_lines(events), loc="upper left", bbox_to_anchor=(1.01, 1.0),
                fontsize=7)  # fmt: skip
     top.set_title(r"$s$ and the diagonal of $J_\theta$: $s$ pauses where a $d_{ii} = 0$",
-                  fontsize=9, pad=12)  # fmt: skip
+                  fontsize=9, pad=title_pad(top))  # fmt: skip
     fig.suptitle(title or style.title(mechanism, path, "singularity-consistent tracking"))
     fig.tight_layout()
     return _save(fig, out, fmt, marked)

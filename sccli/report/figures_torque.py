@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from sccli.report import style
-from sccli.report.figures_track import _kind_lines, _mark_times, _save, event_dicts
+from sccli.report.figures_track import _kind_lines, _mark_times, _save, event_dicts, title_pad
 from sccli.report.torques import unit
 
 #: Peak over median ``|tau|`` above which the effort axis is symmetric-log.
@@ -45,7 +45,7 @@ def plot_torques(mechanism, path, run, torques, verdicts, out, fmt=None, title=N
                    fontsize=7)  # fmt: skip
     axes[-1].set_xlabel("t (s)")
     axes[0].set_title(title or style.title(mechanism, path, "actuator efforts"), fontsize=9,
-                      pad=12)  # fmt: skip
+                      pad=title_pad(axes[0]))  # fmt: skip
     for mark, v in zip(marked, verdicts, strict=False):
         mark["feasible"] = v.feasible
     fig.tight_layout()

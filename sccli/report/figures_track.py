@@ -198,12 +198,45 @@ def _mark_times(axes, events, label_axis=0) -> list:
         else:
             clusters.append((ev["t"], [chains], color))
         marked.append({"kind": ev["kind"], "label": label, "t": ev["t"]})
-    for t, chains, color in clusters:
-        axes[label_axis].annotate("+".join(dict.fromkeys(chains)), (t, 1.0),
-                                  xycoords=("data", "axes fraction"), xytext=(0, 2),
-                                  textcoords="offset points", ha="center", va="bottom",
-                                  fontsize=7, color=color)  # fmt: skip
+    ax = axes[label_axis]
+    levels = _levels(ax, [(t, "+".join(dict.fromkeys(chains))) for t, chains, _ in clusters])
+    for (t, chains, color), level in zip(clusters, levels, strict=True):
+        ax.annotate("+".join(dict.fromkeys(chains)), (t, 1.0), xycoords=("data", "axes fraction"),
+                    xytext=(0, 2 + LABEL_STEP * level), textcoords="offset points",
+                    ha="center", va="bottom", fontsize=LABEL_SIZE, color=color)  # fmt: skip
     return marked
+
+
+#: Font size (pt) of the texts above event lines, and the rise (pt) of a second row of them.
+LABEL_SIZE, LABEL_STEP = 7, 9
+
+
+def _levels(ax, labels) -> list[int]:
+    """Row (0 or 1) of each ``(t, text)`` label above ``ax``, in time order: a label that
+    would overlap the one before it in its row goes one row up (widths estimated at 0.6 of
+    the font size per character)."""
+    fig = ax.figure
+    width_pt = ax.get_position().width * fig.get_figwidth() * 72
+    x0, x1 = ax.dataLim.x0, ax.dataLim.x1  # the lines' time span (limits are not set yet)
+    per_pt = (x1 - x0) / width_pt if width_pt > 0 and x1 > x0 else 0.0
+    right, levels = [-np.inf, -np.inf], []
+    for t, text in labels:
+        half = 0.5 * len(text) * 0.6 * LABEL_SIZE * per_pt
+        level = 0 if t - half > right[0] else (1 if t - half > right[1] else 0)
+        right[level] = t + half + 2 * per_pt
+        levels.append(level)
+    return levels
+
+
+def title_pad(ax) -> float:
+    """Title padding (pt) that clears the rows of texts above ``ax``'s event lines."""
+    above = ("data", "axes fraction")
+    rows = [
+        t.xyann[1]
+        for t in ax.texts
+        if getattr(t, "xycoords", None) == above and getattr(t, "xy", (0, 0))[1] == 1.0
+    ]
+    return 12.0 if not rows else max(12.0, max(rows) + LABEL_SIZE + 4)
 
 
 def _kind_lines(events) -> list:
@@ -262,7 +295,7 @@ def plot_errors(mechanism, path, run, out, fmt=None, title=None) -> Figure:
     ax.legend(handles=handles + _kind_lines(events), loc="upper left", bbox_to_anchor=(1.01, 1.0),
               fontsize=7)  # fmt: skip
     ax.set_title(title or style.title(mechanism, path, "system errors (Fig. 5)"), fontsize=9,
-                 pad=12)  # fmt: skip
+                 pad=title_pad(ax))  # fmt: skip
     fig.tight_layout()
     return _save(fig, out, fmt, marked)
 
@@ -295,7 +328,7 @@ def plot_histories(mechanism, path, run, out, fmt=None, title=None) -> Figure:
                    fontsize=7)  # fmt: skip
     axes[-1].set_xlabel("$t$ (s)")
     axes[0].set_title(title or style.title(mechanism, path, "time histories (Fig. 7)"),
-                      fontsize=9, pad=12)  # fmt: skip
+                      fontsize=9, pad=title_pad(axes[0]))  # fmt: skip
     fig.tight_layout()
     return _save(fig, out, fmt, marked)
 
