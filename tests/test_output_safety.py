@@ -70,6 +70,32 @@ def test_sigkill_at_random_moments_never_leaves_a_truncated_file(tmp_path):
     assert not all(outcomes)
 
 
+def test_the_next_run_removes_what_a_killed_run_left(tmp_path):
+    """A run killed by SIGKILL leaves its hidden temporary trajectory behind (nothing can
+    remove it then); the next run into that folder removes it, and leaves alone a temporary
+    file of a live process (its own name carries the live pid) and one of another host."""
+    folder = tmp_path / "out"
+    p = start(["track", "five_bar_paper", "--duration", "40", "--out", str(folder)], tmp_path)
+    deadline = time.time() + 30
+    while time.time() < deadline and not list(folder.glob(".trajectory.csv.*.tmp")):
+        time.sleep(0.05)
+    p.send_signal(signal.SIGKILL)
+    p.wait()
+    left = list(folder.glob(".trajectory.csv.*.tmp"))
+    assert len(left) == 1 and f".{p.pid}." in left[0].name
+    from sccli.report.files import _HOST
+
+    live = folder / f".trajectory.csv.{_HOST}.{os.getpid()}.abcd.tmp"
+    other = folder / f".trajectory.csv.another-host.{p.pid}.abcd.tmp"
+    live.write_text("x")
+    other.write_text("x")
+    done = subprocess.run([*SCP, "track", "five_bar_paper", "--duration", "0.5", "--out",
+                           str(folder)], cwd=tmp_path, capture_output=True)  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    assert not left[0].exists() and live.exists() and other.exists()
+    assert complete_track_set(folder)
+
+
 def test_sigterm_unwinds_and_removes_temporary_files(tmp_path):
     folder = tmp_path / "out"
     p = start(["track", "five_bar_paper", "--duration", "300", "--out", str(folder)], tmp_path)

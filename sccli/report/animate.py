@@ -11,7 +11,6 @@ memory, not all), into a temporary file renamed at the end, so a failed run leav
 from __future__ import annotations
 
 import os
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -20,6 +19,7 @@ import numpy as np
 from sccli.core import sc
 from sccli.report import style
 from sccli.report.figures_mechanism import draw_mechanism, mechanism_limits
+from sccli.report.files import temporary_beside
 
 
 @dataclass
@@ -171,7 +171,7 @@ def animate(
     trace = np.asarray(path.gamma(q[:, 0]))[:, :dim]
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=out.parent, prefix=f".{out.name}.", suffix=".gif")
+    fd, tmp = temporary_beside(out, ".gif")
     try:
         with os.fdopen(fd, "wb") as handle:
             gif = GifStream(handle, np.linspace(0.0, seconds, len(times) + 1))

@@ -2,13 +2,51 @@
 
 from __future__ import annotations
 
+import glob
 import json
 import os
+import socket
 import tempfile
 from contextlib import ExitStack
 from pathlib import Path
 
 import numpy as np
+
+#: This host, as it appears in the names of temporary files.
+_HOST = "".join(c if c.isalnum() else "-" for c in socket.gethostname())[:32] or "host"
+
+
+def temporary_beside(path: Path, suffix: str = ".tmp") -> tuple[int, str]:
+    """A new temporary file ``.{name}.{host}.{pid}.XXXX{suffix}`` beside ``path`` (``mkstemp``:
+    ``(fd, name)``), after removing those that dead processes of this host left for the same
+    target (a run killed by SIGKILL cannot remove its own)."""
+    path = Path(path)
+    remove_stale(path)
+    prefix = f".{path.name}.{_HOST}.{os.getpid()}."
+    return tempfile.mkstemp(dir=path.parent, prefix=prefix, suffix=suffix)
+
+
+def remove_stale(path: Path) -> list[Path]:
+    """Remove the temporary files beside ``path`` that a process of this host, no longer
+    running, left for it (killed before it could rename or remove them); returns them.
+    Files of other hosts (a shared folder) and of live processes are left alone."""
+    gone = []
+    for tmp in Path(path).parent.glob(f".{glob.escape(path.name)}.{_HOST}.*"):
+        pid = tmp.name[len(path.name) + len(_HOST) + 3 :].split(".", 1)[0]
+        if pid.isdigit() and int(pid) != os.getpid() and not _alive(int(pid)):
+            tmp.unlink(missing_ok=True)
+            gone.append(tmp)
+    return gone
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # another user's process
+        return True
+    return True
 
 
 def write_atomic(path: Path, text: str) -> None:
@@ -26,9 +64,7 @@ class Staged:
     def __init__(self, path, binary: bool = False):
         self.path = Path(path)
         self.path.parent.mkdir(parents=True, exist_ok=True)
-        fd, self.tmp = tempfile.mkstemp(
-            dir=self.path.parent, prefix=f".{self.path.name}.", suffix=".tmp"
-        )
+        fd, self.tmp = temporary_beside(self.path)
         self._stack = ExitStack()
         mode = {"mode": "wb"} if binary else {"mode": "w", "encoding": "utf-8", "newline": ""}
         try:
@@ -72,7 +108,7 @@ def write_set(files: dict) -> None:
                 continue
             path = Path(path)
             path.parent.mkdir(parents=True, exist_ok=True)
-            fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+            fd, tmp = temporary_beside(path)
             temps.append((tmp, path))
             with os.fdopen(fd, "w", encoding="utf-8", newline="") as handle:
                 handle.write(text)

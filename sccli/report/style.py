@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import io
 import os
-import tempfile
 from pathlib import Path
 
 #: Okabe-Ito colours by name.
@@ -181,7 +180,9 @@ def write_bytes_atomic(path: Path, data: bytes) -> None:
     """Binary twin of :func:`sccli.report.files.write_atomic`."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    from sccli.report.files import temporary_beside
+
+    fd, tmp = temporary_beside(path)
     try:
         with os.fdopen(fd, "wb") as handle:
             handle.write(data)
