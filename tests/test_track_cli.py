@@ -148,3 +148,17 @@ def test_compare_table_and_json():
 def test_compare_bad_limits(opt):
     r = run("compare", "five_bar_paper", opt, "0")
     assert r.exit_code == 2 and opt in r.output
+
+
+def test_a_long_csv_run_points_to_npz_and_a_short_one_does_not(tmp_path, monkeypatch):
+    """The note appears from LONG_CSV samples on (the threshold lowered to keep the test
+    short) and never with --trajectory npz or for a shorter run."""
+    from sccli.cli import track as track_cli
+
+    monkeypatch.setattr(track_cli, "LONG_CSV", 4001)
+    long_ = run("track", "five_bar_paper", *SHORT, "--out", tmp_path / "a")
+    short = run("track", "five_bar_paper", "--duration", "3.999", "--out", tmp_path / "b")
+    npz = run("track", "five_bar_paper", *SHORT, "--trajectory", "npz", "--out", tmp_path / "c")
+    assert long_.exit_code == short.exit_code == npz.exit_code == 0
+    assert "4,001 samples as CSV" in long_.output and "--trajectory npz" in long_.output
+    assert "samples as CSV" not in short.output and "samples as CSV" not in npz.output

@@ -19,6 +19,7 @@ from sccli.cli.common import (
     check_plot_format,
     default_folder,
     echo_raw,
+    err,
     fail,
     format_option,
     out,
@@ -54,6 +55,9 @@ Trajectory = Annotated[
 #: Runs whose samples must all be held in memory (``--plot``, ``compare``, ``animate``, the
 #: adaptive integrator, ``run.branch``) are refused above this estimate; ``track`` streams.
 MEMORY_BUDGET = 2 * 1024**3
+#: Samples from which ``track`` notes that ``--trajectory npz`` would be faster (writing a
+#: million CSV rows takes about 4 s).
+LONG_CSV = 1_000_000
 
 
 class Tee:
@@ -261,6 +265,10 @@ def track(
                 out.print(tor.verdict_table(summary["dynamics"]))
     if not quiet:
         wrote(paths)
+        if trajectory == "csv" and summary["samples"] >= LONG_CSV:
+            err.print(f"note: {summary['samples']:,} samples as CSV text take seconds to write;"
+                      " --trajectory npz writes the same arrays (numpy.load) several times"
+                      " faster", soft_wrap=True, markup=False)  # fmt: skip
     if not result.success:
         fail(EXIT_COMPUTE, f"tracking {result.status}: {result.message}")
     if limits is not None and (why := tor.over_limit(summary["dynamics"], limits)):
