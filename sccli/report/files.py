@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import glob
+import hashlib
 import json
 import os
+import re
 import socket
 import tempfile
 from contextlib import ExitStack
@@ -12,39 +14,66 @@ from pathlib import Path
 
 import numpy as np
 
-#: This host, as it appears in the names of temporary files.
-_HOST = "".join(c if c.isalnum() else "-" for c in socket.gethostname())[:32] or "host"
+
+def _machine() -> str:
+    """This machine as it appears in the names of temporary files: its host name (readable,
+    cut to 24 characters) and a hash of the full name and of the process-id namespace (two
+    hosts, or two containers sharing a folder, never take each other's pids for their own)."""
+    host = socket.gethostname()
+    try:
+        namespace = os.readlink("/proc/self/ns/pid")
+    except OSError:
+        namespace = ""
+    digest = hashlib.sha256(f"{host}\0{namespace}".encode()).hexdigest()[:8]
+    readable = "".join(c if c.isalnum() else "-" for c in host)[:24] or "host"
+    return f"{readable}-{digest}"
+
+
+_MACHINE = _machine()
+#: Suffixes of the temporary files this module makes.
+SUFFIXES = (".tmp", ".gif")
 
 
 def temporary_beside(path: Path, suffix: str = ".tmp") -> tuple[int, str]:
-    """A new temporary file ``.{name}.{host}.{pid}.XXXX{suffix}`` beside ``path`` (``mkstemp``:
-    ``(fd, name)``), after removing those that dead processes of this host left for the same
-    target (a run killed by SIGKILL cannot remove its own)."""
+    """A new temporary file ``.{name}.{machine}.{pid}.XXXXXXXX{suffix}`` beside ``path``
+    (``mkstemp``: ``(fd, name)``), after removing those that dead processes of this machine
+    left for the same target (a run killed by SIGKILL cannot remove its own)."""
     path = Path(path)
     remove_stale(path)
-    prefix = f".{path.name}.{_HOST}.{os.getpid()}."
+    prefix = f".{path.name}.{_MACHINE}.{os.getpid()}."
     return tempfile.mkstemp(dir=path.parent, prefix=prefix, suffix=suffix)
 
 
 def remove_stale(path: Path) -> list[Path]:
-    """Remove the temporary files beside ``path`` that a process of this host, no longer
+    """Remove the temporary files beside ``path`` that a process of this machine, no longer
     running, left for it (killed before it could rename or remove them); returns them.
-    Files of other hosts (a shared folder) and of live processes are left alone."""
+
+    Only names of exactly :func:`temporary_beside`'s form for this target are considered
+    (``mkstemp``'s eight random characters, one of :data:`SUFFIXES`), so no other file, no
+    other target's temporary file, no other machine's and no live process's is touched.
+    Nothing is removed on Windows, where a process cannot be probed without harm."""
+    if os.name == "nt":
+        return []
+    form = re.compile(
+        rf"\.{re.escape(path.name)}\.{re.escape(_MACHINE)}\.(\d+)\.[a-z0-9_]{{8}}"
+        rf"({'|'.join(map(re.escape, SUFFIXES))})"
+    )
     gone = []
-    for tmp in Path(path).parent.glob(f".{glob.escape(path.name)}.{_HOST}.*"):
-        pid = tmp.name[len(path.name) + len(_HOST) + 3 :].split(".", 1)[0]
-        if pid.isdigit() and int(pid) != os.getpid() and not _alive(int(pid)):
+    for tmp in Path(path).parent.glob(f".{glob.escape(path.name)}.{_MACHINE}.*"):
+        match = form.fullmatch(tmp.name)
+        if match and int(match[1]) != os.getpid() and not _alive(int(match[1])):
             tmp.unlink(missing_ok=True)
             gone.append(tmp)
     return gone
 
 
 def _alive(pid: int) -> bool:
+    """A process ``pid`` runs on this machine (signal 0 probes without sending anything)."""
     try:
         os.kill(pid, 0)
     except ProcessLookupError:
         return False
-    except PermissionError:  # another user's process
+    except OSError:  # PermissionError: another user's process
         return True
     return True
 
