@@ -262,6 +262,25 @@ def test_smallest_singular_value_of_the_scaled_jacobian_equals_lapacks():
         assert abs(got - expect) <= 1e-15 * max(1.0, np.abs(m).max())
 
 
+@pytest.mark.parametrize("name", ["delta_line", "five_bar_paper", "hexa_paper"])
+def test_compiled_measures_of_a_non_finite_point_are_nan_as_numpys(name, monkeypatch):
+    """Found by review: numba's max skips a NaN and the secular iteration gave a finite value
+    for a NaN entry, so a point numpy reports as NaN classified as regular."""
+    from sccli.kernels import batched
+
+    s = scenario(name)
+    q = np.array(s.q0, dtype=float)
+    q[2] = np.inf
+    with numpy_only():
+        lin = sc.linearize(s.mechanism, s.path, q)
+        ref = sc.measures(lin)
+        monkeypatch.setattr(batched, "loaded", lambda: True)
+        got = sc.measures(lin)
+    for field in ("s", "nu"):
+        assert np.isnan(getattr(ref, field)) and np.isnan(getattr(got, field)), field
+    assert np.isnan(compiled.sigma_min_diagonal(np.array([0.5, np.nan, 0.2]), np.ones(3)))
+
+
 def test_the_closed_form_for_two_chains_has_high_relative_accuracy():
     """n = 2 (``_sigma_min_2``): against the smallest singular value computed in 50-digit
     arithmetic (mpmath, from the 2 x 2 eigenproblem), to 1e-14 relative, also where sigma is
@@ -269,13 +288,15 @@ def test_the_closed_form_for_two_chains_has_high_relative_accuracy():
     accurate)."""
     import mpmath
 
-    mpmath.mp.dps = 50
+    mpmath.mp.dps = 80
     rng = np.random.default_rng(5)
     for trial in range(400):
         a = rng.normal(size=2) * 10.0 ** rng.uniform(-6, 0, 2)
         b = rng.normal(size=2) * 10.0 ** rng.uniform(-6, 0, 2)
         if trial % 4 == 0:
             a[0], b[0] = a[0] * 1e-6, b[0] * 1e-6  # a nearly vanishing row
+        if trial % 5 == 0:
+            a, b = a * 1e-170, b * 1e-170  # squares would underflow without the scaling
         a1, a2, b1, b2 = (mpmath.mpf(float(x)) for x in (*a, *b))
         m11, m22, m12 = a1**2 + b1**2, a2**2 + b2**2, b1 * b2
         low = (m11 + m22 - mpmath.sqrt((m11 - m22) ** 2 + 4 * m12**2)) / 2

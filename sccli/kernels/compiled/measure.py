@@ -41,7 +41,8 @@ def _measures_at(d_pose, tangent, j_s, d_theta, w, scale, theta, s_chain, col_a,
         jt_hat = d_theta[i] / (row * scale[i])
         theta[i] = abs(jt_hat)
         s_chain[i] = abs(js_hat)
-        top = max(top, abs(js_hat))
+        # a NaN makes the maximum NaN, as numpy's (numba's max would skip it)
+        top = np.nan if js_hat != js_hat or top != top else max(top, abs(js_hat))
         norm = math.sqrt(1.0 + jt_hat * jt_hat)
         col_b[i] = js_hat / norm
         col_a[i] = jt_hat / norm
@@ -92,6 +93,9 @@ def sigma_min_diagonal(a, b):
     ``mu`` has high relative accuracy (no cancellation), like a bidiagonal SVD's.
     """
     n = len(a)
+    for j in range(n):
+        if not (math.isfinite(a[j]) and math.isfinite(b[j])):
+            return np.nan  # as numpy's SVD of a matrix with a non-finite entry (sc._svd)
     if n == 2:
         return _sigma_min_2(a[0], a[1], b[0], b[1])
     low = 0
@@ -153,13 +157,19 @@ def _sigma_min_2(a1, a2, b1, b2):
     """:func:`sigma_min_diagonal` for ``n = 2`` in closed form, with high relative accuracy:
     ``lambda_min = det / lambda_max`` of ``M M^T``, where ``det`` is the sum of the squared
     2 x 2 minors of ``M`` (Cauchy-Binet: ``a1^2 b2^2 + a2^2 b1^2 + a1^2 a2^2``, no
-    cancellation) and ``lambda_max = (tr + sqrt((m11 - m22)^2 + 4 m12^2)) / 2`` (none either)."""
+    cancellation) and ``lambda_max = (tr + sqrt((m11 - m22)^2 + 4 m12^2)) / 2`` (none either).
+    The entries are first scaled by a power of two (exact) so that the largest is in
+    ``[0.5, 1)``: squares of tiny entries do not underflow (the measures' entries are at most 1,
+    where the scale is 1 or 1/2 and changes no bit)."""
+    big = max(abs(a1), abs(a2), abs(b1), abs(b2))
+    if big == 0.0:
+        return 0.0
+    e = math.frexp(big)[1]
+    a1, a2, b1, b2 = math.ldexp(a1, -e), math.ldexp(a2, -e), math.ldexp(b1, -e), math.ldexp(b2, -e)
     m11, m22, m12 = a1 * a1 + b1 * b1, a2 * a2 + b2 * b2, b1 * b2
     top = 0.5 * (m11 + m22 + math.sqrt((m11 - m22) ** 2 + 4.0 * m12 * m12))
-    if top == 0.0:
-        return 0.0
     det = (a1 * b2) ** 2 + (a2 * b1) ** 2 + (a1 * a2) ** 2
-    return math.sqrt(det / top)
+    return math.ldexp(math.sqrt(det / top), e)
 
 
 @njit(cache=True)
