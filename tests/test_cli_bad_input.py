@@ -45,6 +45,26 @@ def test_refused_with_the_field_named(args, message):
     assert "Traceback" not in r.output + r.stderr
 
 
+def test_merge_keys_bring_in_an_anchor_and_own_keys_win(tmp_path):
+    """YAML's ``<<: *anchor`` (was refused as 'could not determine a constructor'); a key
+    given twice among a mapping's own keys is still refused."""
+    from sccli.spec.fields import SpecError
+    from sccli.spec.yamlio import parse_yaml
+
+    doc = parse_yaml(
+        "base: &b {duration: 2, rate: 500}\nrun: {<<: *b, rate: 1000, gain: 10}\n", "x"
+    )
+    assert doc["run"] == {"duration": 2, "rate": 1000, "gain": 10}
+    with pytest.raises(SpecError, match="duplicate key 'rate'"):
+        parse_yaml("base: &b {duration: 2}\nrun: {<<: *b, rate: 1, rate: 2}\n", "x")
+    f = tmp_path / "merged.yaml"
+    f.write_text("name: m\nmechanism: five_bar_paper\npath: {type: line, start: [0, -1.5],"
+                 " angle: 135deg}\nstart: {theta: [-1.57, -1.57]}\nrun: &r {duration: 2}\n"
+                 "classify: {<<: *r}\n")  # fmt: skip
+    r = run("show", f)  # merged, then validated: classify has no field 'duration'
+    assert r.exit_code == 2 and "classify.duration" in r.stderr and "constructor" not in r.stderr
+
+
 def test_duplicate_yaml_keys_are_refused_with_their_line(tmp_path):
     f = tmp_path / "dup.yaml"
     f.write_text("name: a\nmechanism: five_bar_paper\nname: b\n")

@@ -32,12 +32,20 @@ class YamlLimitError(SpecError):
 _SafeLoader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
 
+#: The tag of YAML's merge key ``<<``.
+MERGE = "tag:yaml.org,2002:merge"
+
+
 class _UniqueKeyLoader(_SafeLoader):
-    """The safe loader, refusing a key given twice in one mapping (YAML keeps the last)."""
+    """The safe loader, refusing a key given twice in one mapping (YAML keeps the last). A
+    merge key (``<<: *anchor``) brings in the anchored mapping's keys, which the mapping's own
+    keys override, as YAML specifies."""
 
     def construct_mapping(self, node, deep=False):
         seen = set()
         for key_node, _ in node.value:
+            if key_node.tag == MERGE:  # `<<: *defaults`: merged by the safe loader (own keys win)
+                continue
             key = self.construct_object(key_node, deep=deep)
             try:
                 repeated = key in seen
