@@ -102,18 +102,28 @@ def test_close_labels_above_event_lines_take_a_second_row_and_the_title_clears_t
     fig, axes = style.new_figure(1, 1, size=(8.0, 3.0))
     ax = axes[0, 0]
     ax.plot([0.0, 14.0], [0.0, 1.0])
-    labels = [(0.59, "2"), (3.98, "1"), (4.87, "P"), (5.61, "near-S2"), (6.13, "P"), (7.36, "2")]
+    labels = [
+        (0.59, "2"),
+        (3.98, "1"),
+        (4.87, "P"),
+        (5.61, "near-S2"),
+        (6.13, "P"),
+        (7.36, "2"),
+        (10.0, "near-P"),
+        (10.2, "near-S2"),
+        (10.4, "near-S3"),
+    ]  # three close together
     levels = _levels(ax, labels)
     width_pt = ax.get_position().width * fig.get_figwidth() * 72
     per_pt = 14.0 / width_pt
-    for row in (0, 1):
+    for row in range(3):
         spans = [(t - 0.3 * len(x) * LABEL_SIZE * per_pt, t + 0.3 * len(x) * LABEL_SIZE * per_pt)
                  for (t, x), lv in zip(labels, levels, strict=True) if lv == row]  # fmt: skip
         assert all(a[1] < b[0] for a, b in zip(spans, spans[1:], strict=False)), (row, spans)
-    assert levels[:2] == [0, 0] and levels[-1] == 0 and 1 in levels
+    assert levels[:2] == [0, 0] and levels[5] == 0 and levels[6:] == [0, 1, 2]
     assert title_pad(ax) == 12.0  # nothing drawn yet
     for (t, text), level in zip(labels, levels, strict=True):
         ax.annotate(text, (t, 1.0), xycoords=("data", "axes fraction"),
                     xytext=(0, 2 + 9 * level), textcoords="offset points")  # fmt: skip
-    assert title_pad(ax) >= 2 + 9 + LABEL_SIZE
+    assert title_pad(ax) >= 2 + 2 * 9 + LABEL_SIZE
     style.pyplot().close(fig)

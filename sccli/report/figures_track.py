@@ -207,22 +207,24 @@ def _mark_times(axes, events, label_axis=0) -> list:
     return marked
 
 
-#: Font size (pt) of the texts above event lines, and the rise (pt) of a second row of them.
-LABEL_SIZE, LABEL_STEP = 7, 9
+#: Font size (pt) of the texts above event lines, the rise (pt) of each further row of them,
+#: and the most rows.
+LABEL_SIZE, LABEL_STEP, LABEL_ROWS = 7, 9, 3
 
 
 def _levels(ax, labels) -> list[int]:
-    """Row (0 or 1) of each ``(t, text)`` label above ``ax``, in time order: a label that
-    would overlap the one before it in its row goes one row up (widths estimated at 0.6 of
-    the font size per character)."""
+    """Row (``0 .. LABEL_ROWS - 1``) of each ``(t, text)`` label above ``ax``, in time order:
+    the lowest row where it does not overlap the row's last label (widths estimated at 0.6 of
+    the font size per character), else the row whose last label ends first."""
     fig = ax.figure
     width_pt = ax.get_position().width * fig.get_figwidth() * 72
     x0, x1 = ax.dataLim.x0, ax.dataLim.x1  # the lines' time span (limits are not set yet)
     per_pt = (x1 - x0) / width_pt if width_pt > 0 and x1 > x0 else 0.0
-    right, levels = [-np.inf, -np.inf], []
+    right, levels = [-np.inf] * LABEL_ROWS, []
     for t, text in labels:
         half = 0.5 * len(text) * 0.6 * LABEL_SIZE * per_pt
-        level = 0 if t - half > right[0] else (1 if t - half > right[1] else 0)
+        free = [row for row in range(LABEL_ROWS) if t - half > right[row]]
+        level = free[0] if free else int(np.argmin(right))
         right[level] = t + half + 2 * per_pt
         levels.append(level)
     return levels
