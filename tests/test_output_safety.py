@@ -83,12 +83,12 @@ def test_the_next_run_removes_what_a_killed_run_left(tmp_path):
     p.wait()
     left = list(folder.glob(".trajectory.csv.*.tmp"))
     assert len(left) == 1 and f".{p.pid}." in left[0].name
-    from sccli.report.files import _MACHINE
+    from sccli.report.files import machine
 
-    live = folder / f".trajectory.csv.{_MACHINE}.{os.getpid()}.abcd1234.tmp"
+    live = folder / f".trajectory.csv.{machine()}.{os.getpid()}.abcd1234.tmp"
     other = folder / f".trajectory.csv.another-host-0123abcd.{p.pid}.abcd1234.tmp"
     # a temporary file of another target, whose name starts like this one's: left alone
-    named = folder / f".trajectory.csv.{_MACHINE}.{p.pid}.{_MACHINE}.{p.pid}.abcd1234.tmp"
+    named = folder / f".trajectory.csv.{machine()}.{p.pid}.{machine()}.{p.pid}.abcd1234.tmp"
     for f in (live, other, named):
         f.write_text("x")
     done = subprocess.run([*SCP, "track", "five_bar_paper", "--duration", "0.5", "--out",

@@ -3,22 +3,25 @@
 from __future__ import annotations
 
 import glob
-import hashlib
 import json
 import os
 import re
-import socket
 import tempfile
 from contextlib import ExitStack
+from functools import cache
 from pathlib import Path
 
 import numpy as np
 
 
-def _machine() -> str:
+@cache
+def machine() -> str:
     """This machine as it appears in the names of temporary files: its host name (readable,
     cut to 24 characters) and a hash of the full name and of the process-id namespace (two
     hosts, or two containers sharing a folder, never take each other's pids for their own)."""
+    import hashlib
+    import socket
+
     host = socket.gethostname()
     try:
         namespace = os.readlink("/proc/self/ns/pid")
@@ -29,7 +32,6 @@ def _machine() -> str:
     return f"{readable}-{digest}"
 
 
-_MACHINE = _machine()
 #: Suffixes of the temporary files this module makes.
 SUFFIXES = (".tmp", ".gif")
 
@@ -40,7 +42,7 @@ def temporary_beside(path: Path, suffix: str = ".tmp") -> tuple[int, str]:
     left for the same target (a run killed by SIGKILL cannot remove its own)."""
     path = Path(path)
     remove_stale(path)
-    prefix = f".{path.name}.{_MACHINE}.{os.getpid()}."
+    prefix = f".{path.name}.{machine()}.{os.getpid()}."
     return tempfile.mkstemp(dir=path.parent, prefix=prefix, suffix=suffix)
 
 
@@ -55,11 +57,11 @@ def remove_stale(path: Path) -> list[Path]:
     if os.name == "nt":
         return []
     form = re.compile(
-        rf"\.{re.escape(path.name)}\.{re.escape(_MACHINE)}\.(\d+)\.[a-z0-9_]{{8}}"
+        rf"\.{re.escape(path.name)}\.{re.escape(machine())}\.(\d+)\.[a-z0-9_]{{8}}"
         rf"({'|'.join(map(re.escape, SUFFIXES))})"
     )
     gone = []
-    for tmp in Path(path).parent.glob(f".{glob.escape(path.name)}.{_MACHINE}.*"):
+    for tmp in Path(path).parent.glob(f".{glob.escape(path.name)}.{machine()}.*"):
         match = form.fullmatch(tmp.name)
         if match and int(match[1]) != os.getpid() and not _alive(int(match[1])):
             tmp.unlink(missing_ok=True)
