@@ -25,7 +25,7 @@ from sccli.core import sc
 from sccli.motion.integrate import INTEGRATORS
 from sccli.motion.kernels import point_kernel
 from sccli.motion.profiles import smoothstep5
-from sccli.motion.track import TrackResult
+from sccli.motion.result import TrackResult
 
 
 @dataclass(frozen=True)
