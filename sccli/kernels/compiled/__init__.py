@@ -3,7 +3,8 @@
 * :mod:`~sccli.kernels.compiled.field` - the SC field (eq. 19) and the RK4 loop of ``track``;
 * :mod:`~sccli.kernels.compiled.correct` - the Newton correctors of ``classify``'s tracer;
 * :mod:`~sccli.kernels.compiled.linear` - the linearization of :func:`sccli.core.sc.linearize`;
-* :mod:`~sccli.kernels.compiled.measure` - the measures of :func:`sccli.core.sc.measures`.
+* :mod:`~sccli.kernels.compiled.measure` - the measures of :func:`sccli.core.sc.measures`;
+* :mod:`~sccli.kernels.compiled.linalg` - Gaussian elimination (solve, determinant).
 
 Importing this package imports numba and compiles nothing; the functions compile on first
 call (``cache=True``: once per machine, then loaded from ``__pycache__``).
@@ -25,9 +26,9 @@ from sccli.kernels.compiled.field import (
     rk4,
     smoothstep5,
 )
+from sccli.kernels.compiled.linalg import determinant, solve
 from sccli.kernels.compiled.linear import evaluate_one, linearize, linearize_one
 from sccli.kernels.compiled.measure import (
-    determinant,
     measures_diagonal,
     measures_one,
     null_space_one,
@@ -42,5 +43,5 @@ __all__ = [
     "evaluate_one",
     "field", "linearize", "linearize_one", "measures_diagonal", "measures_one", "newton",
     "null_space_one", "platform", "platform_one", "point", "profile", "profiles", "rate",
-    "rates", "residual", "rk4", "sigma_min", "sigma_min_diagonal", "smoothstep5",
+    "rates", "residual", "rk4", "solve", "sigma_min", "sigma_min_diagonal", "smoothstep5",
 ]  # fmt: skip

@@ -9,6 +9,7 @@ import numpy as np
 from numba import njit
 
 from sccli.kernels.compiled.field import point
+from sccli.kernels.compiled.linalg import solve
 
 
 @njit(cache=True)
@@ -22,37 +23,6 @@ def residual(chains, u, scale, x, eta, jac):
     for i in range(n):
         jac[i, 0] = js[i] / scale[0]
         jac[i, i + 1] = d[i] / scale[i + 1]
-
-
-@njit(cache=True)
-def solve(a, b):
-    """``a^-1 b`` by Gaussian elimination with partial pivoting (as LAPACK ``gesv``); returns
-    ``(x, ok)``, ``ok`` False for an exactly singular ``a``."""
-    m = a.shape[0]
-    a = a.copy()
-    x = b.copy()
-    for c in range(m):
-        p = c
-        for r in range(c + 1, m):
-            if abs(a[r, c]) > abs(a[p, c]):
-                p = r
-        if a[p, c] == 0.0:
-            return x, False
-        if p != c:
-            for k in range(m):
-                a[c, k], a[p, k] = a[p, k], a[c, k]
-            x[c], x[p] = x[p], x[c]
-        for r in range(c + 1, m):
-            f = a[r, c] / a[c, c]
-            for k in range(c, m):
-                a[r, k] -= f * a[c, k]
-            x[r] -= f * x[c]
-    for c in range(m - 1, -1, -1):
-        acc = x[c]
-        for k in range(c + 1, m):
-            acc -= a[c, k] * x[k]
-        x[c] = acc / a[c, c]
-    return x, True
 
 
 @njit(cache=True)

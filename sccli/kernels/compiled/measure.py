@@ -8,6 +8,8 @@ import math
 import numpy as np
 from numba import njit
 
+from sccli.kernels.compiled.linalg import determinant
+
 
 @njit(cache=True)
 def measures_diagonal(d_pose, tangent, j_s, d_theta, w, scale, theta, s_chain, s, nu):
@@ -207,31 +209,6 @@ def sigma_min(b):
             total += b[i, p] * b[i, p]
         low = min(low, math.sqrt(total))
     return low
-
-
-@njit(cache=True)
-def determinant(a):
-    """``det a`` by Gaussian elimination with partial pivoting (as LAPACK ``getrf``)."""
-    a = a.copy()
-    m = a.shape[0]
-    det = 1.0
-    for c in range(m):
-        p = c
-        for r in range(c + 1, m):
-            if abs(a[r, c]) > abs(a[p, c]):
-                p = r
-        if a[p, c] == 0.0:
-            return 0.0
-        if p != c:
-            for k in range(m):
-                a[c, k], a[p, k] = a[p, k], a[c, k]
-            det = -det
-        det *= a[c, c]
-        for r in range(c + 1, m):
-            f = a[r, c] / a[c, c]
-            for k in range(c, m):
-                a[r, k] -= f * a[c, k]
-    return det
 
 
 @njit(cache=True)
