@@ -100,8 +100,7 @@ def _rk4_chunks(state, f, q0, duration, rate, stop, progress, chunk):
     n_steps, h = steps(duration, rate)
     h2, h6 = 0.5 * h, h / 6.0
     q = [float(x) for x in q0]
-    out, first = [q], 0
-    every = max(1, n_steps // 100)
+    batches = _Batches(q, h, n_steps, chunk, progress)
     isfinite = math.isfinite
     for k in range(n_steps):
         t = k * h
@@ -125,17 +124,9 @@ def _rk4_chunks(state, f, q0, duration, rate, stop, progress, chunk):
         if not isfinite(sum(q)):  # a NaN or inf anywhere makes the sum non-finite
             state.fail(t + h)
             break
-        out.append(q)
-        if progress is not None and k % every == 0:
-            progress(k / n_steps)
-        if len(out) == chunk:
-            yield h * np.arange(first, first + len(out)), np.array(out)
-            first += len(out)
-            out = []
-    if progress is not None:
-        progress(1.0)
-    if out:
-        yield h * np.arange(first, first + len(out)), np.array(out)
+        if batches.add(q, k):
+            yield batches.take()
+    yield from batches.finish()
 
 
 def _rk4_chunks_3(state, f, q0, duration, rate, stop, progress, chunk):
@@ -148,8 +139,7 @@ def _rk4_chunks_3(state, f, q0, duration, rate, stop, progress, chunk):
     h2, h6 = 0.5 * h, h / 6.0
     field = f.unpacked
     s, a, b = (float(x) for x in q0)
-    out, first = [(s, a, b)], 0
-    every = max(1, n_steps // 100)
+    batches = _Batches((s, a, b), h, n_steps, chunk, progress)
     isfinite = math.isfinite
     lo, hi = getattr(stop, "bounds", (math.nan, math.nan))  # NaN: call it at every step
     for k in range(n_steps):
@@ -173,17 +163,39 @@ def _rk4_chunks_3(state, f, q0, duration, rate, stop, progress, chunk):
         if not isfinite(s + a + b):
             state.fail(t + h)
             break
-        out.append((s, a, b))
-        if progress is not None and k % every == 0:
-            progress(k / n_steps)
-        if len(out) == chunk:
-            yield h * np.arange(first, first + len(out)), np.array(out)
-            first += len(out)
-            out = []
-    if progress is not None:
-        progress(1.0)
-    if out:
-        yield h * np.arange(first, first + len(out)), np.array(out)
+        if batches.add((s, a, b), k):
+            yield batches.take()
+    yield from batches.finish()
+
+
+class _Batches:
+    """The RK4 loops' samples gathered into chunks of ``chunk`` (the first starts with the
+    start state), with the run's ``progress`` reported about every 1% of its ``n_steps``."""
+
+    def __init__(self, start, h: float, n_steps: int, chunk: int, progress):
+        self.out, self.first = [start], 0
+        self.h, self.n_steps, self.chunk, self.progress = h, n_steps, chunk, progress
+        self.every = max(1, n_steps // 100)
+
+    def add(self, sample, k: int) -> bool:
+        """Keep the sample after step ``k``; True when a chunk is full (:meth:`take` it)."""
+        self.out.append(sample)
+        if self.progress is not None and k % self.every == 0:
+            self.progress(k / self.n_steps)
+        return len(self.out) == self.chunk
+
+    def take(self):
+        """``(t, q)`` of the samples kept since the last chunk."""
+        out, first = self.out, self.first
+        self.out, self.first = [], first + len(out)
+        return self.h * np.arange(first, first + len(out)), np.array(out)
+
+    def finish(self):
+        """The last, partial chunk (if any), after the final progress report."""
+        if self.progress is not None:
+            self.progress(1.0)
+        if self.out:
+            yield self.take()
 
 
 #: RK4 loops unrolled for an unpacked field, by the length of the state.
