@@ -31,7 +31,7 @@ from sccli.cli.common import (
     wrote,
 )
 from sccli.cli.progress import LazyProgress
-from sccli.motion.integrate import INTEGRATORS
+from sccli.motion.integrate import INTEGRATORS, steps
 from sccli.report.files import to_json
 from sccli.spec import SpecError
 
@@ -216,7 +216,8 @@ def track(
     with LazyProgress(f"tracking {sc_.name}", after="finding the singular points") as progress:
         try:
             extra = tor.torque_columns(sc_.mechanism.n) if dynamics else ()
-            writer = TRAJECTORY_FORMATS[trajectory](folder, sc_.mechanism.n, extra)
+            rows = steps(run.duration, run.rate)[0] + 1  # the samples, if the run completes
+            writer = TRAJECTORY_FORMATS[trajectory](folder, sc_.mechanism.n, extra, rows)
             try:
                 sink = keep if dynamics else writer if keep is None else Tee(writer, keep)
                 tracking = stream_track(sc_, sink, progress)

@@ -20,7 +20,9 @@ LOAD_COST = 0.9
 #: The same with an empty cache: compiling every kernel once costs 30 s on the loaded 2-core
 #: machine (load average 5), about 15 s quiet; later processes load the cache.
 COMPILE_COST = 15.0
-#: The modules of :mod:`sccli.kernels.compiled` whose functions numba caches.
+#: The modules of :mod:`sccli.kernels.compiled` whose functions numba caches for the
+#: kernels' choice (the CSV formatter, ``text``, is judged on its own by
+#: :mod:`sccli.report.trajectory`: a run that writes npz never compiles it).
 COMPILED_MODULES = ("field", "correct", "linalg", "linear", "measure")
 #: Once numba is loaded in the process, work above this (s) runs compiled (call overhead).
 LOADED_COST = 1e-3
@@ -37,12 +39,13 @@ def choice() -> str:
     return value if value in ("numpy", "numba", "auto") else "auto"
 
 
-def cached() -> bool:
-    """The compiled functions are in numba's on-disk cache (no compile on first call): next to
-    the source, or under ``NUMBA_CACHE_DIR`` when that is set. Unsure means no (the policy
-    then assumes the compile cost, which only makes it keep numpy longer)."""
+def cached(modules: tuple[str, ...] = COMPILED_MODULES) -> bool:
+    """The compiled functions of ``modules`` are in numba's on-disk cache (no compile on
+    first call): next to the source, or under ``NUMBA_CACHE_DIR`` when that is set. Unsure
+    means no (the policy then assumes the compile cost, which only makes it keep numpy
+    longer)."""
     version = f"py{sys.version_info.major}{sys.version_info.minor}"
-    indexes = [f"{module}.*.{version}.nbi" for module in COMPILED_MODULES]
+    indexes = [f"{module}.*.{version}.nbi" for module in modules]
     custom = os.environ.get("NUMBA_CACHE_DIR")
     if custom:
         return all(any(Path(custom).glob(f"**/{index}")) for index in indexes)

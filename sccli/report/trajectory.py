@@ -38,20 +38,53 @@ def csv_columns(n: int) -> list[str]:
     )
 
 
+#: Seconds of Python's ``"%.15g" % x`` per value (0.4 us on the 2-core machine).
+PYTHON_FORMAT = 0.4e-6
+#: Seconds the compiled formatter (:mod:`sccli.kernels.compiled.text`) costs before its
+#: first row, from numba's cache: in a process that has loaded numba already, and in one
+#: that has not (numba's import and LLVM's start, measured: benchmarks/startup_io.py).
+TEXT_LOADED, TEXT_LOAD = 0.1, 0.6
+#: The same when the formatter is not cached yet (compiled once per install: about 2.5 s).
+TEXT_COMPILE = 3.0
+
+
+def compiled_text(values: int) -> bool:
+    """Whether formatting ``values`` numbers pays for the compiled formatter in this
+    process (:mod:`sccli.kernels.policy`: ``SCCLI_KERNELS=numpy`` never loads numba,
+    ``numba`` always does)."""
+    from sccli.kernels import policy
+
+    mode = policy.choice()
+    if mode == "numpy" or not policy.available():
+        return False
+    if mode == "numba":
+        return True
+    cost = TEXT_LOADED if policy.loaded() else TEXT_LOAD
+    if not policy.cached(("text",)):
+        cost += TEXT_COMPILE
+    return values * PYTHON_FORMAT > cost
+
+
 class CsvTrajectory:
     """``trajectory.csv`` written as the run goes (a sink of
     :func:`sccli.motion.track.track_stream`): the header, then each chunk's rows as
     ``%.15g``, into a :class:`~sccli.report.files.Staged` file that :func:`write_track`
-    renames with ``summary.json``."""
+    renames with ``summary.json``.
+
+    The rows are Python's ``"%.15g" % x``, or the same bytes from the compiled formatter
+    (:func:`sccli.kernels.compiled.text.csv_pieces`) once the values expected (``rows``,
+    the run's samples if known, or those written so far) pay for it (:func:`compiled_text`).
+    """
 
     name = "trajectory.csv"
 
-    def __init__(self, folder: Path, n: int, extra=()):
+    def __init__(self, folder: Path, n: int, extra=(), rows: int = 0):
         self.columns = csv_columns(n) + list(extra)
-        self.file = Staged(Path(folder) / self.name)
+        self.file = Staged(Path(folder) / self.name, binary=True)
         self.row = ",".join(["%.15g"] * len(self.columns)) + "\n"
+        self.rows, self.written, self.pieces = rows, 0, None
         try:
-            self.file.write(",".join(self.columns) + "\n")
+            self.file.write((",".join(self.columns) + "\n").encode())
         except BaseException:
             self.file.discard()
             raise
@@ -61,7 +94,16 @@ class CsvTrajectory:
         data = np.column_stack([getattr(samples, name) for name in ARRAYS])
         if more is not None:
             data = np.column_stack([data, more])
-        self.file.write((self.row * len(data)) % tuple(data.ravel().tolist()))
+        self.written += len(data)
+        if self.pieces is None and compiled_text(max(self.rows, self.written) * data.shape[1]):
+            from sccli.kernels.compiled.text import csv_pieces
+
+            self.pieces = csv_pieces
+        if self.pieces is None:
+            self.file.write(((self.row * len(data)) % tuple(data.ravel().tolist())).encode())
+            return
+        for piece in self.pieces(data):
+            self.file.write(piece)
 
     def finish(self):
         """The :class:`~sccli.report.files.Staged` file, complete."""
@@ -79,8 +121,8 @@ class NpzTrajectory:
 
     name = "trajectory.npz"
 
-    def __init__(self, folder: Path, n: int, extra=()):
-        self.folder, self.rows, self.widths = Path(folder), 0, {}
+    def __init__(self, folder: Path, n: int, extra=(), rows: int = 0):
+        self.folder, self.rows, self.widths = Path(folder), 0, {}  # (rows: as CsvTrajectory)
         # extra columns ``tau_1..tau_n, power_1..`` become arrays ``tau``, ``power`` (N, n)
         self.extra = list(dict.fromkeys(name.rsplit("_", 1)[0] for name in extra))
         names = [*ARRAYS, *self.extra]

@@ -1,0 +1,251 @@
+"""Rows of ``%.15g`` text (``trajectory.csv``), compiled: the bytes Python's ``"%.15g" % x``
+gives for every value of a float64 block, comma-separated, each row ending in ``"\\n"``.
+
+The fast path rounds ``|x|`` to 15 significant digits through double-double arithmetic:
+``|x| * 10**k`` (``k = 14 - X``, ``X`` the decimal exponent) as an unevaluated sum
+``hi + lo`` from Dekker's exact product of ``|x|`` and the double-double ``10**k`` of
+:data:`POW_HI`, :data:`POW_LO` (built exactly from Python integers at import). Its error is
+below ``1e-15`` of the last digit; a value whose rounding is within :data:`TIE` of a tie
+(exact ties such as ``1234567890123455.0`` among them), or outside
+``[FAST_MIN, FAST_MAX)`` (subnormals, huge exponents), is left to Python's own ``%``
+(:func:`csv_pieces`), so the result never depends on the fast path in a hard case.
+
+Then ``%g``'s rules: fixed notation when ``-4 <= X < 15``, else ``d.ddde+XX`` (at least two
+exponent digits), trailing zeros and a trailing point removed; ``nan``, ``inf``, ``-inf``,
+``0``, ``-0``.
+"""
+
+from __future__ import annotations
+
+import math
+from fractions import Fraction
+
+import numpy as np
+from numba import njit, uint8, uint64
+
+#: Significant digits (``%.15g``).
+DIGITS = 15
+#: The fast path's range of ``|x|``; values outside go to Python's ``%``.
+FAST_MIN, FAST_MAX = 1e-280, 1e280
+#: Half-integers closer than this to the scaled value (in units of the last digit) go to
+#: Python's ``%``; the double-double error is below ``1e-15`` of a unit.
+TIE = 1e-9
+#: Most bytes one value and its separator take (``-1.23456789012345e-300,``).
+WIDTH = 23
+#: Dekker's splitting constant ``2**27 + 1``.
+SPLIT = 134217729.0
+LOW, HIGH = 10 ** (DIGITS - 1), 10**DIGITS
+COMMA, NEWLINE, ZERO, POINT, MINUS, PLUS, E = (ord(c) for c in ",\n0.-+e")
+N, A, I, F = (ord(c) for c in "naif")
+#: Unsigned powers of ten for the digit split (unsigned division by a constant is a
+#: multiplication; signed floor division needs sign fix-ups, twice the time).
+U1, U2, U4, U8 = (np.uint64(10**k) for k in (1, 2, 4, 8))
+#: ``"00" .. "99"``: two digits at a time.
+PAIRS = np.frombuffer("".join(f"{i:02d}" for i in range(100)).encode(), dtype=np.uint8)
+
+
+def _powers(first: int, last: int) -> tuple[np.ndarray, np.ndarray]:
+    """``10**k`` for ``k = first..last`` as ``hi + lo``: ``hi`` the nearest double, ``lo``
+    the nearest double to the rest (exact rationals, correctly rounded divisions)."""
+    hi, lo = [], []
+    for k in range(first, last + 1):
+        exact = Fraction(10) ** k
+        h = exact.numerator / exact.denominator
+        hi.append(h)
+        rest = exact - Fraction(h)
+        lo.append(rest.numerator / rest.denominator)
+    return np.array(hi), np.array(lo)
+
+
+#: ``10**k`` as double-doubles, ``k = K0..-K0``: every scale a fast-path value needs
+#: (``k = 14 - X``, ``|X| <= 284``), with room to spare; ``SPLIT * 10**300`` is finite.
+K0 = -300
+POW_HI, POW_LO = _powers(K0, -K0)
+
+
+@njit(cache=True, inline="always")
+def _scaled(a, k):
+    """``a * 10**k`` as ``(h, l)``, ``h + l`` within ``4 * 2**-106`` of it: Dekker's exact
+    product of ``a`` and ``POW_HI[k]``, plus ``a * POW_LO[k]``."""
+    b = POW_HI[k - K0]
+    p = a * b
+    t = SPLIT * a
+    ah = t - (t - a)
+    al = a - ah
+    t = SPLIT * b
+    bh = t - (t - b)
+    bl = b - bh
+    e = ((ah * bh - p) + ah * bl + al * bh) + al * bl
+    s = e + a * POW_LO[k - K0]
+    h = p + s
+    return h, s - (h - p)
+
+
+@njit(cache=True, inline="always")
+def digits(a):
+    """``(n, x, ok)``: ``a > 0`` rounded to 15 significant digits is ``n * 10**(x - 14)``,
+    ``10**14 <= n < 10**15``; ``ok`` False where Python must decide (within :data:`TIE` of
+    a tie, outside ``[FAST_MIN, FAST_MAX)``, or no exponent settles in three tries)."""
+    if not (FAST_MIN <= a < FAST_MAX):
+        return 0, 0, False
+    x = int(math.floor(math.log10(a)))  # may be one off near a power of ten
+    for _ in range(3):
+        h, l = _scaled(a, DIGITS - 1 - x)
+        if h >= HIGH:
+            x += 1
+        elif h < LOW:
+            x -= 1
+        else:
+            f = math.floor(h)
+            r = (h - f) + l  # the part below the last digit, in [-1/16, 17/16)
+            if abs(r - 0.5) < TIE:
+                return 0, 0, False
+            n = np.int64(f) + (1 if r > 0.5 else 0)
+            if n == HIGH:
+                return LOW, x + 1, True
+            return n, x, True
+    return 0, 0, False
+
+
+@njit(cache=True, inline="always")
+def _pair(buf, at, v):
+    buf[at] = PAIRS[2 * v]
+    buf[at + 1] = PAIRS[2 * v + 1]
+
+
+@njit(cache=True, inline="always")
+def _fifteen(buf, at, n0):
+    """The 15 digits of ``0 <= n0 < 10**15`` into ``buf[at:at + 15]``; returns how many of
+    them are trailing zeros."""
+    n = uint64(n0)
+    a = n // U8
+    b = n - U8 * a
+    a1 = a // U4
+    a2 = a - U4 * a1
+    b1 = b // U4
+    b2 = b - U4 * b1
+    p = a1 // U2
+    buf[at] = uint8(ZERO + p)
+    _pair(buf, at + 1, a1 - U2 * p)
+    p = a2 // U2
+    _pair(buf, at + 3, p)
+    _pair(buf, at + 5, a2 - U2 * p)
+    p = b1 // U2
+    _pair(buf, at + 7, p)
+    _pair(buf, at + 9, b1 - U2 * p)
+    p = b2 // U2
+    _pair(buf, at + 11, p)
+    _pair(buf, at + 13, b2 - U2 * p)
+    zeros = 0
+    if n % U8 == 0:
+        zeros += 8
+        n //= U8
+    if n % U4 == 0:
+        zeros += 4
+        n //= U4
+    if n % U2 == 0:
+        zeros += 2
+        n //= U2
+    if n % U1 == 0:
+        zeros += 1
+    return zeros
+
+
+@njit(cache=True, inline="always")
+def put(buf, pos, v):
+    """``"%.15g" % v`` into ``buf`` from ``pos`` (``WIDTH`` bytes free); the position after
+    it, or -1 for a value left to Python (nothing written)."""
+    if v != v:
+        buf[pos], buf[pos + 1], buf[pos + 2] = N, A, N
+        return pos + 3
+    if v < 0 or (v == 0 and math.copysign(1.0, v) < 0):
+        buf[pos] = MINUS
+        pos += 1
+    a = abs(v)
+    if a == 0:
+        buf[pos] = ZERO
+        return pos + 1
+    if a == math.inf:
+        buf[pos], buf[pos + 1], buf[pos + 2] = I, N, F
+        return pos + 3
+    n, x, ok = digits(a)
+    if not ok:
+        return -1
+    if 0 <= x < DIGITS:  # ddd.ddd or ddd: the digits one place on, the first x + 1 back
+        zeros = _fifteen(buf, pos + 1, n)
+        for i in range(x + 1):
+            buf[pos + i] = buf[pos + 1 + i]
+        if zeros >= DIGITS - 1 - x:
+            for i in range(pos + DIGITS - zeros, pos + x + 1):
+                buf[i] = ZERO
+            return pos + x + 1
+        buf[pos + x + 1] = POINT
+        return pos + 1 + DIGITS - zeros
+    if -4 <= x < 0:  # 0.000ddd
+        buf[pos], buf[pos + 1], buf[pos + 2], buf[pos + 3], buf[pos + 4] = (
+            ZERO, POINT, ZERO, ZERO, ZERO)  # fmt: skip
+        pos += 1 - x
+        return pos + DIGITS - _fifteen(buf, pos, n)
+    zeros = _fifteen(buf, pos + 1, n)  # d.ddde+XX
+    buf[pos] = buf[pos + 1]
+    end = pos + 1
+    if zeros < DIGITS - 1:
+        buf[pos + 1] = POINT
+        end = pos + 1 + DIGITS - zeros
+    buf[end] = E
+    buf[end + 1] = MINUS if x < 0 else PLUS
+    e = abs(x)
+    if e >= 100:
+        buf[end + 2] = ZERO + e // 100
+        e %= 100
+        end += 1
+    _pair(buf, end + 2, e)
+    return end + 4
+
+
+@njit(cache=True, nogil=True)
+def format_rows(data, buf, hard):
+    """The rows of ``data (m, c)`` into ``buf`` (``m * (c * WIDTH + 1)`` bytes at least);
+    a value left to Python is not written: its position in ``buf`` and flat index in
+    ``data`` go to ``hard (m * c, 2)``. Returns ``(bytes written, values left)``. Releases
+    the GIL."""
+    pos, count = 0, 0
+    for i in range(data.shape[0]):
+        for j in range(data.shape[1]):
+            if j:
+                buf[pos] = COMMA
+                pos += 1
+            end = put(buf, pos, data[i, j])
+            if end < 0:
+                hard[count, 0], hard[count, 1] = pos, i * data.shape[1] + j
+                count += 1
+            else:
+                pos = end
+        buf[pos] = NEWLINE
+        pos += 1
+    return pos, count
+
+
+#: Rows formatted per call of :func:`format_rows` (its buffers are reused).
+BLOCK = 4096
+
+
+def csv_pieces(data: np.ndarray):
+    """The ``%.15g`` rows of ``data (m, c)`` as successive bytes-like pieces (views of one
+    reused buffer: use each before asking for the next); the values :func:`format_rows`
+    leaves are Python's ``"%.15g" % x``."""
+    data = np.ascontiguousarray(data, dtype=np.float64)
+    if data.ndim != 2:
+        raise ValueError(f"expected a 2-D block, got shape {data.shape}")
+    rows = min(BLOCK, len(data))
+    buf = np.empty(rows * (data.shape[1] * WIDTH + 1), dtype=np.uint8)
+    hard = np.empty((rows * data.shape[1], 2), dtype=np.int64)
+    for start in range(0, len(data), BLOCK):
+        block = data[start : start + BLOCK]
+        size, count = format_rows(block, buf, hard)
+        done, flat = 0, block.ravel()
+        for pos, index in hard[:count].tolist():
+            yield buf[done:pos]
+            yield ("%.15g" % float(flat[index])).encode()
+            done = pos
+        yield buf[done:size]
