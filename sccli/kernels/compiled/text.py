@@ -36,7 +36,7 @@ WIDTH = 23
 SPLIT = 134217729.0
 LOW, HIGH = 10 ** (DIGITS - 1), 10**DIGITS
 COMMA, NEWLINE, ZERO, POINT, MINUS, PLUS, E = (ord(c) for c in ",\n0.-+e")
-N, A, I, F = (ord(c) for c in "naif")
+LETTER_N, LETTER_A, LETTER_I, LETTER_F = (ord(c) for c in "naif")
 #: Unsigned powers of ten for the digit split (unsigned division by a constant is a
 #: multiplication; signed floor division needs sign fix-ups, twice the time).
 U1, U2, U4, U8 = (np.uint64(10**k) for k in (1, 2, 4, 8))
@@ -90,14 +90,14 @@ def digits(a):
         return 0, 0, False
     x = int(math.floor(math.log10(a)))  # may be one off near a power of ten
     for _ in range(3):
-        h, l = _scaled(a, DIGITS - 1 - x)
-        if h >= HIGH:
+        hi, lo = _scaled(a, DIGITS - 1 - x)
+        if hi >= HIGH:
             x += 1
-        elif h < LOW:
+        elif hi < LOW:
             x -= 1
         else:
-            f = math.floor(h)
-            r = (h - f) + l  # the part below the last digit, in [-1/16, 17/16)
+            f = math.floor(hi)
+            r = (hi - f) + lo  # the part below the last digit, in [-1/16, 17/16)
             if abs(r - 0.5) < TIE:
                 return 0, 0, False
             n = np.int64(f) + (1 if r > 0.5 else 0)
@@ -156,7 +156,7 @@ def put(buf, pos, v):
     """``"%.15g" % v`` into ``buf`` from ``pos`` (``WIDTH`` bytes free); the position after
     it, or -1 for a value left to Python (nothing written)."""
     if v != v:
-        buf[pos], buf[pos + 1], buf[pos + 2] = N, A, N
+        buf[pos], buf[pos + 1], buf[pos + 2] = LETTER_N, LETTER_A, LETTER_N
         return pos + 3
     if v < 0 or (v == 0 and math.copysign(1.0, v) < 0):
         buf[pos] = MINUS
@@ -166,7 +166,7 @@ def put(buf, pos, v):
         buf[pos] = ZERO
         return pos + 1
     if a == math.inf:
-        buf[pos], buf[pos + 1], buf[pos + 2] = I, N, F
+        buf[pos], buf[pos + 1], buf[pos + 2] = LETTER_I, LETTER_N, LETTER_F
         return pos + 3
     n, x, ok = digits(a)
     if not ok:
@@ -246,6 +246,6 @@ def csv_pieces(data: np.ndarray):
         done, flat = 0, block.ravel()
         for pos, index in hard[:count].tolist():
             yield buf[done:pos]
-            yield ("%.15g" % float(flat[index])).encode()
+            yield ("%.15g" % float(flat[index])).encode()  # noqa: UP031 (Python's own %)
             done = pos
         yield buf[done:size]
