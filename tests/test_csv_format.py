@@ -198,7 +198,7 @@ def test_trajectory_of_a_built_in_run_is_the_old_writers_bytes(tmp_path, monkeyp
     data = np.column_stack([samples.t, samples.q, samples.qdot, samples.eta, samples.nu,
                             samples.b])  # fmt: skip
     header = (",".join(csv_columns(sc_.mechanism.n)) + "\n").encode()
-    assert writer.pieces is not None
+    assert writer.background is not None
     assert Path(writer.file.tmp).read_bytes() == header + python_rows(data)
     writer.discard()
 

@@ -82,29 +82,31 @@ def _scaled(a, k):
 
 
 @njit(cache=True, inline="always")
-def digits(a):
+def digits(a, x):
     """``(n, x, ok)``: ``a > 0`` rounded to 15 significant digits is ``n * 10**(x - 14)``,
-    ``10**14 <= n < 10**15``; ``ok`` False where Python must decide (within :data:`TIE` of
-    a tie, outside ``[FAST_MIN, FAST_MAX)``, or no exponent settles in three tries)."""
+    ``10**14 <= n < 10**15``, from the guess ``x`` (then ``log10``, then steps of one);
+    ``ok`` False where Python must decide (within :data:`TIE` of a tie, outside
+    ``[FAST_MIN, FAST_MAX)``, or no exponent settles in four tries)."""
     if not (FAST_MIN <= a < FAST_MAX):
-        return 0, 0, False
-    x = int(math.floor(math.log10(a)))  # may be one off near a power of ten
-    for _ in range(3):
+        return 0, x, False
+    for attempt in range(4):
         hi, lo = _scaled(a, DIGITS - 1 - x)
-        if hi >= HIGH:
-            x += 1
-        elif hi < LOW:
-            x -= 1
-        else:
+        if LOW <= hi < HIGH:
             f = math.floor(hi)
             r = (hi - f) + lo  # the part below the last digit, in [-1/16, 17/16)
             if abs(r - 0.5) < TIE:
-                return 0, 0, False
+                return 0, x, False
             n = np.int64(f) + (1 if r > 0.5 else 0)
             if n == HIGH:
                 return LOW, x + 1, True
             return n, x, True
-    return 0, 0, False
+        if attempt == 0:
+            x = int(math.floor(math.log10(a)))  # may be one off near a power of ten
+        elif hi >= HIGH:
+            x += 1
+        else:
+            x -= 1
+    return 0, x, False
 
 
 @njit(cache=True, inline="always")
@@ -152,25 +154,26 @@ def _fifteen(buf, at, n0):
 
 
 @njit(cache=True, inline="always")
-def put(buf, pos, v):
-    """``"%.15g" % v`` into ``buf`` from ``pos`` (``WIDTH`` bytes free); the position after
-    it, or -1 for a value left to Python (nothing written)."""
+def put(buf, pos, v, guess):
+    """``"%.15g" % v`` into ``buf`` from ``pos`` (``WIDTH`` bytes free): the position after
+    it, or -1 for a value left to Python (nothing written); and the decimal exponent
+    (``guess``, the one of the value before in the column, if none)."""
     if v != v:
         buf[pos], buf[pos + 1], buf[pos + 2] = LETTER_N, LETTER_A, LETTER_N
-        return pos + 3
+        return pos + 3, guess
     if v < 0 or (v == 0 and math.copysign(1.0, v) < 0):
         buf[pos] = MINUS
         pos += 1
     a = abs(v)
     if a == 0:
         buf[pos] = ZERO
-        return pos + 1
+        return pos + 1, guess
     if a == math.inf:
         buf[pos], buf[pos + 1], buf[pos + 2] = LETTER_I, LETTER_N, LETTER_F
-        return pos + 3
-    n, x, ok = digits(a)
+        return pos + 3, guess
+    n, x, ok = digits(a, guess)
     if not ok:
-        return -1
+        return -1, x
     if 0 <= x < DIGITS:  # ddd.ddd or ddd: the digits one place on, the first x + 1 back
         zeros = _fifteen(buf, pos + 1, n)
         for i in range(x + 1):
@@ -178,14 +181,14 @@ def put(buf, pos, v):
         if zeros >= DIGITS - 1 - x:
             for i in range(pos + DIGITS - zeros, pos + x + 1):
                 buf[i] = ZERO
-            return pos + x + 1
+            return pos + x + 1, x
         buf[pos + x + 1] = POINT
-        return pos + 1 + DIGITS - zeros
+        return pos + 1 + DIGITS - zeros, x
     if -4 <= x < 0:  # 0.000ddd
         buf[pos], buf[pos + 1], buf[pos + 2], buf[pos + 3], buf[pos + 4] = (
             ZERO, POINT, ZERO, ZERO, ZERO)  # fmt: skip
         pos += 1 - x
-        return pos + DIGITS - _fifteen(buf, pos, n)
+        return pos + DIGITS - _fifteen(buf, pos, n), x
     zeros = _fifteen(buf, pos + 1, n)  # d.ddde+XX
     buf[pos] = buf[pos + 1]
     end = pos + 1
@@ -200,7 +203,7 @@ def put(buf, pos, v):
         e %= 100
         end += 1
     _pair(buf, end + 2, e)
-    return end + 4
+    return end + 4, x
 
 
 @njit(cache=True, nogil=True)
@@ -210,12 +213,13 @@ def format_rows(data, buf, hard):
     ``data`` go to ``hard (m * c, 2)``. Returns ``(bytes written, values left)``. Releases
     the GIL."""
     pos, count = 0, 0
+    guess = np.zeros(data.shape[1], dtype=np.int64)  # each column's last exponent
     for i in range(data.shape[0]):
         for j in range(data.shape[1]):
             if j:
                 buf[pos] = COMMA
                 pos += 1
-            end = put(buf, pos, data[i, j])
+            end, guess[j] = put(buf, pos, data[i, j], guess[j])
             if end < 0:
                 hard[count, 0], hard[count, 1] = pos, i * data.shape[1] + j
                 count += 1
@@ -227,7 +231,7 @@ def format_rows(data, buf, hard):
 
 
 #: Rows formatted per call of :func:`format_rows` (its buffers are reused).
-BLOCK = 4096
+BLOCK = 8192
 
 
 def csv_pieces(data: np.ndarray):
