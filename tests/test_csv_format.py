@@ -229,3 +229,59 @@ def test_the_policy_pays_for_long_outputs_only(monkeypatch):
     assert trajectory.compiled_text(1_400_001 * 13)
     monkeypatch.setenv("SCCLI_KERNELS", "numpy")
     assert not trajectory.compiled_text(10**9)
+
+
+def test_a_write_failing_in_the_worker_is_raised_and_leaves_no_file(tmp_path, monkeypatch):
+    from sccli.motion.samples import Samples
+    from sccli.report.trajectory import CsvTrajectory
+
+    monkeypatch.setenv("SCCLI_KERNELS", "numba")
+    m = 1000
+    q, qdot, eta, nu = (RNG.standard_normal((m, k)) for k in (3, 3, 2, 3))
+    samples = Samples(np.arange(m) * 1e-3, q, qdot, eta, nu, np.ones(m))
+    writer = CsvTrajectory(tmp_path, 2)
+    writer.write(samples)  # starts the worker
+    assert writer.background is not None
+
+    def full(piece):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(writer.file, "write", full)
+    with pytest.raises(OSError, match="No space"):
+        try:
+            for _ in range(4):  # the worker's error comes back by a later write or finish
+                writer.write(samples)
+            writer.finish()
+        except BaseException:
+            writer.discard()
+            raise
+    assert not writer.background.thread.is_alive()
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_compiled_run_failing_midway_leaves_no_file(tmp_path, monkeypatch):
+    from sccli.motion.track import track_stream
+    from sccli.report.trajectory import CsvTrajectory
+    from sccli.spec import load_scenario
+
+    monkeypatch.setenv("SCCLI_KERNELS", "numba")
+    sc_ = load_scenario("five_bar_paper", ["run.duration=1"])
+    writer = CsvTrajectory(tmp_path, sc_.mechanism.n)
+
+    class Failing:
+        chunks = 0
+
+        def write(self, samples):
+            self.chunks += 1
+            if self.chunks == 3:
+                raise OSError(28, "No space left on device")
+            writer.write(samples)
+
+    with pytest.raises(OSError):
+        try:
+            track_stream(sc_.mechanism, sc_.path, sc_.q0, sc_.track_settings, Failing(), chunk=100)
+        except BaseException:
+            writer.discard()
+            raise
+    assert writer.background is not None and not writer.background.thread.is_alive()
+    assert list(tmp_path.iterdir()) == []

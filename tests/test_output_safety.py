@@ -100,7 +100,7 @@ def test_the_next_run_removes_what_a_killed_run_left(tmp_path):
 
 def test_sigterm_unwinds_and_removes_temporary_files(tmp_path):
     folder = tmp_path / "out"
-    p = start(["track", "five_bar_paper", "--duration", "300", "--out", str(folder)], tmp_path)
+    p = start(["track", "five_bar_paper", "--duration", "3000", "--out", str(folder)], tmp_path)
     time.sleep(2.0)
     p.send_signal(signal.SIGTERM)
     _, err = p.communicate(timeout=30)

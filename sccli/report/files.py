@@ -121,6 +121,59 @@ class Staged:
             Path(self.tmp).unlink(missing_ok=True)
 
 
+class Background:
+    """Write a :class:`Staged` file from one worker thread, beside the caller's work.
+
+    :meth:`submit` queues a job, a callable returning bytes-like pieces made in the worker
+    (compiled code that releases the GIL runs in parallel with the caller); at most
+    ``depth`` jobs wait, so memory stays bounded. An error of the worker is raised by the
+    next :meth:`submit` or by :meth:`close`, which waits for every job; :meth:`cancel`
+    drops the jobs left. The file itself stays the caller's to rename or discard.
+    """
+
+    def __init__(self, file: Staged, depth: int = 2):
+        import queue
+        import threading
+
+        self.file, self.error, self.cancelled = file, None, False
+        self.jobs = queue.Queue(maxsize=depth)
+        self.thread = threading.Thread(target=self._run, daemon=True,
+                                       name=f"writing {file.path.name}")  # fmt: skip
+        self.thread.start()
+
+    def _run(self) -> None:
+        while (job := self.jobs.get()) is not None:
+            if self.error is None and not self.cancelled:
+                try:
+                    for piece in job():
+                        self.file.write(piece)
+                except BaseException as e:  # raised in the caller's thread
+                    self.error = e
+
+    def submit(self, job) -> None:
+        self._raise()
+        self.jobs.put(job)
+
+    def close(self) -> None:
+        """Wait until every job is written; raise the worker's error if there was one."""
+        self._stop()
+        self._raise()
+
+    def cancel(self) -> None:
+        """Drop the jobs not started, wait for the one running; errors are ignored."""
+        self.cancelled = True
+        self._stop()
+
+    def _stop(self) -> None:
+        if self.thread.is_alive():
+            self.jobs.put(None)
+            self.thread.join()
+
+    def _raise(self) -> None:
+        if self.error is not None:
+            raise self.error
+
+
 def write_set(files: dict) -> None:
     """Write several files as one set: all are written to temporary files first, then
     renamed; if any write fails, none of the targets is touched.

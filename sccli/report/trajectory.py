@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import shutil
 import tempfile
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -20,7 +21,7 @@ from rich.text import Text
 
 from sccli.core.text import vector
 from sccli.motion.samples import ARRAYS
-from sccli.report.files import Staged, to_json, write_set
+from sccli.report.files import Background, Staged, to_json, write_set
 from sccli.report.tables import Column, Sheet, display_name, num
 
 
@@ -73,7 +74,8 @@ class CsvTrajectory:
 
     The rows are Python's ``"%.15g" % x``, or the same bytes from the compiled formatter
     (:func:`sccli.kernels.compiled.text.csv_pieces`) once the values expected (``rows``,
-    the run's samples if known, or those written so far) pay for it (:func:`compiled_text`).
+    the run's samples if known, or those written so far) pay for it (:func:`compiled_text`);
+    that formatter runs in a :class:`~sccli.report.files.Background` thread, beside the run.
     """
 
     name = "trajectory.csv"
@@ -82,7 +84,7 @@ class CsvTrajectory:
         self.columns = csv_columns(n) + list(extra)
         self.file = Staged(Path(folder) / self.name, binary=True)
         self.row = ",".join(["%.15g"] * len(self.columns)) + "\n"
-        self.rows, self.written, self.pieces = rows, 0, None
+        self.rows, self.written, self.background = rows, 0, None
         try:
             self.file.write((",".join(self.columns) + "\n").encode())
         except BaseException:
@@ -95,22 +97,28 @@ class CsvTrajectory:
         if more is not None:
             data = np.column_stack([data, more])
         self.written += len(data)
-        if self.pieces is None and compiled_text(max(self.rows, self.written) * data.shape[1]):
+        values = max(self.rows, self.written) * data.shape[1]
+        if self.background is None and compiled_text(values):
             from sccli.kernels.compiled.text import csv_pieces
 
-            self.pieces = csv_pieces
-        if self.pieces is None:
+            self.pieces, self.background = csv_pieces, Background(self.file)
+        if self.background is None:
             self.file.write(((self.row * len(data)) % tuple(data.ravel().tolist())).encode())
-            return
-        for piece in self.pieces(data):
-            self.file.write(piece)
+        else:
+            self.background.submit(partial(self.pieces, data))
 
     def finish(self):
         """The :class:`~sccli.report.files.Staged` file, complete."""
+        if self.background is not None:
+            self.background.close()
         return self.file
 
     def discard(self) -> None:
-        self.file.discard()
+        try:
+            if self.background is not None:
+                self.background.cancel()
+        finally:
+            self.file.discard()
 
 
 class NpzTrajectory:
