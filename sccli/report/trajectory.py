@@ -39,13 +39,16 @@ def csv_columns(n: int) -> list[str]:
     )
 
 
-#: Seconds of Python's ``"%.15g" % x`` per value (0.4 us on the 2-core machine).
+#: Seconds of Python's ``"%.15g" % x`` per value (0.4 us on the quiet 2-core machine).
 PYTHON_FORMAT = 0.4e-6
 #: Seconds the compiled formatter (:mod:`sccli.kernels.compiled.text`) costs before its
-#: first row, from numba's cache: in a process that has loaded numba already, and in one
-#: that has not (numba's import and LLVM's start, measured: benchmarks/startup_io.py).
-TEXT_LOADED, TEXT_LOAD = 0.1, 0.6
-#: The same when the formatter is not cached yet (compiled once per install: about 2.5 s).
+#: first row, from numba's cache: 0.02-0.03 s in a process whose compiled kernels have run
+#: (numba and LLVM started), 0.6-0.8 s in one that has not loaded numba (its import and
+#: LLVM's start). Measured as whole processes formatting 13 columns (18:22 UTC, load 3):
+#: Python against compiled, 50,000 rows 0.36 / 1.00 s, 100,000 rows 0.75 / 0.82 s,
+#: 150,000 rows 1.15 / 0.94 s: a fresh process breaks even near 1.5 million values.
+TEXT_LOADED, TEXT_LOAD = 0.03, 0.7
+#: The same when the formatter is not cached yet (compiled once per install: 2-3 s).
 TEXT_COMPILE = 3.0
 
 
