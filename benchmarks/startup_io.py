@@ -7,7 +7,10 @@ command with ``PYTHONPATH=DIR`` (a checkout of the code before the change, e.g. 
 main | tar -x -C DIR``), so before and after are measured side by side in one run on this
 shared, noisy machine (the two alternate).
 
-    python benchmarks/startup_io.py [--quick] [--before DIR]
+    python benchmarks/startup_io.py [--quick] [--long] [--before DIR]
+
+``--long``: only the long-run rows (five-bar 1400 s, hexa 100 s; the default CSV output,
+and ``--trajectory npz`` beside it), three interleaved runs each (one with ``--quick``).
 
 ``rows()`` returns the rows as dicts ``what, now, target, measured`` for ``run_all.py``.
 """
@@ -15,6 +18,7 @@ shared, noisy machine (the two alternate).
 from __future__ import annotations
 
 import os
+import shutil
 import statistics
 import subprocess
 import sys
@@ -38,13 +42,16 @@ np.savetxt(sys.argv[1], q, fmt="%.15g", delimiter=",")
 """
 
 
-def process(args: list[str], before: str | None = None) -> tuple[float, float]:
-    """Wall seconds and peak resident MiB of one fresh process ``python ARGS``.
+def process(args: list[str], before: str | None = None, clear=None) -> tuple[float, float]:
+    """Wall seconds and peak resident MiB of one fresh process ``python ARGS``; ``clear``: a
+    folder removed first (a run's output folder: no run pays for deleting the last one's).
 
     The package comes from ``before`` or else from this checkout, through ``PYTHONPATH``; the
     process runs in a neutral folder, because ``python -m`` and ``-c`` put the working folder
     first on ``sys.path`` (run from a checkout, "before" would import the checkout's code)."""
     env = dict(os.environ, COLUMNS="120", PYTHONPATH=before or str(HERE.parent))
+    if clear is not None:
+        shutil.rmtree(clear, ignore_errors=True)
     t0 = time.perf_counter()
     child = subprocess.Popen([sys.executable, *args], env=env, stdout=subprocess.DEVNULL,
                              stderr=subprocess.DEVNULL, cwd=tempfile.gettempdir())  # fmt: skip
@@ -56,9 +63,9 @@ def process(args: list[str], before: str | None = None) -> tuple[float, float]:
     return wall, usage.ru_maxrss / 1024
 
 
-def median_process(args, runs: int, before=None) -> tuple[float, float]:
+def median_process(args, runs: int, before=None, clear=None) -> tuple[float, float]:
     """Median wall seconds and the largest peak MiB of ``runs`` fresh processes."""
-    got = [process(args, before) for _ in range(runs)]
+    got = [process(args, before, clear) for _ in range(runs)]
     return statistics.median(g[0] for g in got), max(g[1] for g in got)
 
 
@@ -80,12 +87,12 @@ def _side(after: float, before: float | None, mib=None, mib_before=None) -> str:
     return text
 
 
-def _pair(args, runs, before):
+def _pair(args, runs, before, clear=None):
     """``(after, before)`` medians of ``median_process``; the before and after processes
     alternate, so a change of the machine's load hits both alike."""
     if not before:
-        return median_process(args, runs), (None, None)
-    got = [(process(args), process(args, before)) for _ in range(runs)]
+        return median_process(args, runs, clear=clear), (None, None)
+    got = [(process(args, clear=clear), process(args, before, clear)) for _ in range(runs)]
     after = statistics.median(g[0][0] for g in got), max(g[0][1] for g in got)
     then = statistics.median(g[1][0] for g in got), max(g[1][1] for g in got)
     return after, then
@@ -101,13 +108,20 @@ def byte_compile(folder: Path) -> None:
     compileall.compile_dir(str(folder), quiet=2)
 
 
-def rows(quick: bool = False, before: str | None = None) -> list[dict]:
-    """The whole-process rows of issue 12's table (``quick``: fewer runs, shorter long runs)."""
+def rows(quick: bool = False, before: str | None = None, long_only: bool = False) -> list[dict]:
+    """The whole-process rows of issue 12's table (``quick``: fewer runs, shorter long runs;
+    ``long_only``: the long-run rows alone)."""
     runs = 3 if quick else 7
     byte_compile(HERE.parent / "sccli")
     if before is not None:
         byte_compile(Path(before))
     out = Path(tempfile.mkdtemp(prefix="sccli-bench-"))
+    result = [] if long_only else short_rows(runs, before, out)
+    return result + long_rows(quick, before, out)
+
+
+def short_rows(runs: int, before: str | None, out: Path) -> list[dict]:
+    """``scp --help``, ``classify`` and ``track`` of the five-bar, with the naive loop."""
     floor = median_process(["-c", "pass"], runs)[0]
     (help_, _), (help_before, _) = _pair(scp("--help"), runs, before)
     (cls, _), (cls_before, _) = _pair(scp("classify", "five_bar_paper"), runs, before)
@@ -124,6 +138,14 @@ def rows(quick: bool = False, before: str | None = None) -> list[dict]:
          "measured": _side(trk, trk_before)
          + f"; naive loop as a process {_s(naive)}: {naive / trk:.1f}x"},
     ]  # fmt: skip
+    return result
+
+
+def long_rows(quick: bool, before: str | None, out: Path) -> list[dict]:
+    """The long runs as whole processes writing the default ``trajectory.csv`` (the
+    medians of three runs, alternating with ``before`` when given) and ``trajectory.npz``,
+    each into an emptied folder."""
+    result, runs = [], 1 if quick else 3
     long_runs = [
         ("five_bar_paper", "1400", "56 s, 956 MiB", "<= 4 s, <= 200 MiB peak"),
         ("hexa_paper", "100", "11.5 s", "<= 2 s"),
@@ -132,8 +154,8 @@ def rows(quick: bool = False, before: str | None = None) -> list[dict]:
         if quick:
             duration = str(float(duration) / 10)
         base = ["track", name, "--duration", duration, "--out", str(out / name)]
-        (wall, mib), (wall_b, mib_b) = _pair(scp(*base), 1, before)
-        npz = median_process(scp(*base, "--trajectory", "npz"), 1)
+        (wall, mib), (wall_b, mib_b) = _pair(scp(*base), runs, before, clear=out / name)
+        npz = median_process(scp(*base, "--trajectory", "npz"), runs, clear=out / name)
         text = _side(wall, wall_b, mib, mib_b)
         result.append({
             "what": f"`scp track {name} --duration {duration}`", "now": now, "target": target,
@@ -144,7 +166,7 @@ def rows(quick: bool = False, before: str | None = None) -> list[dict]:
 
 def main(argv: list[str]) -> None:
     before = argv[argv.index("--before") + 1] if "--before" in argv else None
-    for row in rows("--quick" in argv, before):
+    for row in rows("--quick" in argv, before, "--long" in argv):
         print(f"| {row['what']} | {row['now']} | {row['target']} | {row['measured']} |")
 
 

@@ -61,12 +61,13 @@ def compiled_text(values: int) -> bool:
     mode = policy.choice()
     if mode == "numpy" or not policy.available():
         return False
-    if mode == "numba":
-        return True
+    python = values * PYTHON_FORMAT
+    if mode == "numba" or python <= TEXT_LOADED:  # (the least it costs: no cache look-up)
+        return mode == "numba"
     cost = TEXT_LOADED if policy.loaded() else TEXT_LOAD
     if not policy.cached(("text",)):
         cost += TEXT_COMPILE
-    return values * PYTHON_FORMAT > cost
+    return python > cost
 
 
 class CsvTrajectory:
