@@ -55,8 +55,9 @@ Trajectory = Annotated[
 #: Runs whose samples must all be held in memory (``--plot``, ``compare``, ``animate``, the
 #: adaptive integrator, ``run.branch``) are refused above this estimate; ``track`` streams.
 MEMORY_BUDGET = 2 * 1024**3
-#: Samples from which ``track`` notes that ``--trajectory npz`` would be faster (writing a
-#: million CSV rows takes about 4 s).
+#: Samples from which ``track`` notes that ``--trajectory npz`` holds the same arrays in
+#: less space (a million five-bar rows are 218 MB of CSV text, 104 MB of npz; the compiled
+#: formatter writes the text about as fast as the npz, beside the run).
 LONG_CSV = 1_000_000
 
 
@@ -267,9 +268,10 @@ def track(
     if not quiet:
         wrote(paths)
         if trajectory == "csv" and summary["samples"] >= LONG_CSV:
-            err.print(f"note: {summary['samples']:,} samples as CSV text take seconds to write;"
-                      " --trajectory npz writes the same arrays (numpy.load) several times"
-                      " faster", soft_wrap=True, markup=False)  # fmt: skip
+            size = paths[0].stat().st_size / 1e6
+            err.print(f"note: {summary['samples']:,} samples as CSV text are {size:.3g} MB;"
+                      " --trajectory npz holds the same arrays in about half the space and"
+                      " loads faster (numpy.load)", soft_wrap=True, markup=False)  # fmt: skip
     if not result.success:
         fail(EXIT_COMPUTE, f"tracking {result.status}: {result.message}")
     if limits is not None and (why := tor.over_limit(summary["dynamics"], limits)):
