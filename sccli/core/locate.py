@@ -18,7 +18,7 @@ a :class:`Param`: a callable ``point(tau) -> x`` on ``[lo, hi]`` with ``lin(x)``
   ``brentq``, and a local minimum of the ``p`` measure by the same candidate rule, located by
   bounded minimisation. Where ``D_p phi`` only touches singularity (``p_det`` has a double
   zero, as on the paper's five-bar, whose elbow circles touch) the minimum is then refined to
-  the simple root of the slope of ``p_det`` (:func:`touch`), so it is located as precisely as
+  the simple root of the slope of ``p_det`` (:meth:`Param.touch`), so it is located as precisely as
   a sign change. A P point whose singular direction is within the near tolerance of the path
   tangent is the paper's S2 (:func:`fold_platform`).
 * **Duplicates**: of two events of one kind closer than a gap the one with the smaller
@@ -47,14 +47,16 @@ MINIMA = ("s", "nu")
 TYPE_B = ("S3", "S4")
 #: Distance along the curve or run, relative to its extent, within which events are "beside".
 BESIDE = 1e-2
-#: Central-difference step of :func:`touch`, relative to the parameter's interval: balances
+#: Central-difference step of :meth:`Param.touch`, relative to the parameter's interval: balances
 #: the truncation error (~ step^4) against roundoff (~ 1e-16 / step) of the slope of ``p_det``.
 TOUCH_STEP = 3e-4
 
 
 @dataclass(frozen=True)
 class Param:
-    """A 1-D parametrisation ``tau -> x`` of augmented points on ``[lo, hi]``.
+    """A 1-D parametrisation ``tau -> x`` of augmented points on ``[lo, hi]``, with the
+    location loops on it (Brent's methods of :mod:`sccli.core.brent`, in Python; the compiled
+    parametrisations of :mod:`sccli.kernels.locate` run the same loops compiled).
 
     Attributes
     ----------
@@ -63,15 +65,75 @@ class Param:
     lin : callable
         ``lin(x) -> sc.Linearization`` at one point.
     lo, hi : float
+    chord : tuple of ndarray, optional
+        ``(scale, normal)`` of a piece of the traced curve: the ``nu_chord`` test is
+        ``(nu * scale) . normal``.
     """
 
     point: Callable[[float], np.ndarray]
     lin: Callable[[np.ndarray], sc.Linearization]
     lo: float
     hi: float
+    chord: tuple | None = None
 
     def at(self, tau: float) -> sc.Linearization:
         return self.lin(self.point(tau))
+
+    def value(self, test: str, lin: sc.Linearization) -> float:
+        """The test function ``test`` (a key of :data:`TESTS`, or ``nu_chord``) at ``lin``."""
+        if test == "nu_chord":
+            scale, normal = self.chord
+            return float(((lin.nu() * scale) * normal).sum())  # in order, as compiled
+        return TESTS[test](lin)
+
+    def root(self, test: str, xtol: float = XTOL) -> float:
+        """``tau`` where ``test`` changes sign on ``[lo, hi]`` (Brent's method).
+
+        An end where the value is exactly zero is the root. A bracket whose end values have
+        one sign (roundoff at an end sample) gives the end with the smaller value.
+        """
+        fa, fb = self.value(test, self.at(self.lo)), self.value(test, self.at(self.hi))
+        if not np.isfinite(fa * fb):  # an end beyond the float range: keep the other end
+            return self.hi if np.isfinite(fb) else self.lo
+        if fa == 0 or fb == 0 or fa * fb > 0:
+            return self.lo if abs(fa) <= abs(fb) else self.hi
+        try:
+            return float(brentq(lambda t: self.value(test, self.at(t)), self.lo, self.hi, xtol))
+        except ValueError:  # a value beyond the domain inside the bracket: the end nearer zero
+            return self.lo if abs(fa) <= abs(fb) else self.hi
+
+    def minimum(self, test: str, start: tuple, xtol: float = XTOL) -> float:
+        """``tau`` of the smallest ``test`` measure (``s``, ``nu`` or ``p``) on ``[lo, hi]``
+        (bounded Brent). ``start = (tau, value)``: the sampled candidate, kept if the
+        minimiser does no better."""
+        x, fx = fminbound(lambda tau: measure(self.at(tau), test), self.lo, self.hi, xtol)
+        return float(x) if fx <= start[1] else float(start[0])
+
+    def touch(self, tau: float, xtol: float = XTOL) -> float:
+        """Refine ``tau`` of an exact platform singularity found as a minimum of ``p``.
+
+        Where ``p_det`` changes sign close by (a crossing) its root is taken; where it only
+        touches zero (a double zero: ``p`` ~ ``(tau - tau*)^2``, which function values
+        locate only to ~1e-8) the simple root of its slope, by fourth-order central
+        differences of step :data:`TOUCH_STEP` of the interval. ``tau`` is kept when neither
+        brackets a root within 1e-3 of the interval, or ``D_p phi`` is not square.
+        """
+        span = self.hi - self.lo
+        h = TOUCH_STEP * span
+        lo = max(self.lo + 2 * h, tau - 1e-3 * span)
+        hi = min(self.hi - 2 * h, tau + 1e-3 * span)
+        if not lo < tau < hi or not np.isfinite(p_det(self.at(tau))):
+            return tau
+
+        def slope(x):  # fourth-order central difference: truncation ~ h^4
+            f = [p_det(self.at(x + k * h)) for k in (-2, -1, 1, 2)]
+            return (f[0] - 8 * f[1] + 8 * f[2] - f[3]) / (12 * h)
+
+        for f in (lambda x: p_det(self.at(x)), slope):
+            a, b = f(lo), f(hi)
+            if a * b < 0:
+                return float(brentq(f, lo, hi, xtol=xtol))
+        return tau
 
 
 @dataclass(frozen=True)
@@ -102,6 +164,10 @@ def p_det(lin: sc.Linearization) -> float:
     return float(platform.platform_measures(lin)[1])
 
 
+#: Test functions of sign changes, by name (a curve piece adds ``nu_chord``, :class:`Param`).
+TESTS = {"nu0": nu0, "p_det": p_det}
+
+
 def crosses(values) -> bool:
     """``p_det`` changes sign between consecutive values (never for NaN: not square)."""
     x = [float(v) for v in values]
@@ -128,38 +194,13 @@ def candidates(values: np.ndarray, near_tol: float) -> np.ndarray:
     return np.flatnonzero(inner) + 1
 
 
-def root(param: Param, value: Callable, xtol: float = XTOL) -> float:
-    """``tau`` where ``value(lin)`` changes sign on ``[lo, hi]`` (Brent's method).
-
-    An end where the value is exactly zero is the root. A bracket whose end values have one
-    sign (roundoff at an end sample) gives the end with the smaller value.
-    """
-    fa, fb = value(param.at(param.lo)), value(param.at(param.hi))
-    if not np.isfinite(fa * fb):  # an end beyond the float range: keep the other end
-        return param.hi if np.isfinite(fb) else param.lo
-    if fa == 0 or fb == 0 or fa * fb > 0:
-        return param.lo if abs(fa) <= abs(fb) else param.hi
-    try:
-        return float(brentq(lambda tau: value(param.at(tau)), param.lo, param.hi, xtol=xtol))
-    except ValueError:  # a non-finite value inside the bracket: the end nearer zero
-        return param.lo if abs(fa) <= abs(fb) else param.hi
-
-
-def minimum(param: Param, name: str, start: tuple, xtol: float = XTOL) -> float:
-    """``tau`` of the smallest ``name`` measure on ``[lo, hi]`` (bounded Brent).
-
-    ``start = (tau, value)``: the sampled candidate, kept if the minimiser does no better.
-    """
-    x, fx = fminbound(lambda tau: measure(param.at(tau), name), param.lo, param.hi, xtol)
-    return float(x) if fx <= start[1] else float(start[0])
-
-
 def locate_sign_change(param, value, tol, near_tol, test, xtol=XTOL, refine=None):
-    """The S1/S3/S4 point where ``value`` changes sign, or None (regular or S2 there).
+    """The S1/S3/S4 point where the test function ``value`` (a name, :meth:`Param.value`)
+    changes sign, or None (regular or S2 there); ``test`` says what found it.
 
     ``refine(x) -> x``, if given, improves the located point before it is classified.
     """
-    tau = root(param, value, xtol)
+    tau = param.root(value, xtol)
     x = param.point(tau)
     if refine is not None:
         x = refine(x)
@@ -173,7 +214,7 @@ def locate_minimum(param, name, start, tol, near_tol, xtol=XTOL, refine=None):
     ``refine(x) -> x``, if given, improves a point classified exactly Type B (``nu``
     minimum), which is then classified again.
     """
-    tau = minimum(param, name, start, xtol)
+    tau = param.minimum(name, start, xtol)
     x = param.point(tau)
     lin = param.lin(x)
     pc = sc.classify_point(lin, tol, near_tol)
@@ -196,7 +237,7 @@ def locate_minimum(param, name, start, tol, near_tol, xtol=XTOL, refine=None):
 
 def locate_platform_root(param, tol, near_tol, test, xtol=XTOL):
     """The P point where ``p_det`` changes sign on ``[lo, hi]``, or None."""
-    tau = root(param, p_det, xtol)
+    tau = param.root("p_det", xtol)
     x = param.point(tau)
     pc = platform.platform_point(param.lin(x), tol, near_tol)
     return None if pc is None else Found(tau, x, pc, test)
@@ -206,42 +247,16 @@ def locate_platform_minimum(param, start, tol, near_tol, xtol=XTOL):
     """The (near-)P point at a local minimum of the ``p`` measure, or None.
 
     An exact P found this way is a touch (or a crossing between samples of one sign):
-    :func:`touch` refines it.
+    :meth:`Param.touch` refines it.
     """
-    tau = minimum(param, "p", start, xtol)
+    tau = param.minimum("p", start, xtol)
     lin = param.at(tau)
     if measure(lin, "p") < tol:
-        tau = touch(param, tau, xtol)
+        tau = param.touch(tau, xtol)
         lin = param.at(tau)
     pc = platform.platform_point(lin, tol, near_tol)
     test = "local minimum of the p measure"
     return None if pc is None else Found(tau, param.point(tau), pc, test)
-
-
-def touch(param: Param, tau: float, xtol: float = XTOL) -> float:
-    """Refine ``tau`` of an exact platform singularity found as a minimum of ``p``.
-
-    Where ``p_det`` changes sign close by (a crossing) its root is taken; where it only
-    touches zero (a double zero: ``p`` ~ ``(tau - tau*)^2``, which function values locate
-    only to ~1e-8) the simple root of its slope, by fourth-order central differences of step
-    :data:`TOUCH_STEP` of the interval. ``tau`` is kept when neither brackets a root
-    within 1e-3 of the interval, or ``D_p phi`` is not square.
-    """
-    span = param.hi - param.lo
-    h = TOUCH_STEP * span
-    lo, hi = max(param.lo + 2 * h, tau - 1e-3 * span), min(param.hi - 2 * h, tau + 1e-3 * span)
-    if not lo < tau < hi or not np.isfinite(p_det(param.at(tau))):
-        return tau
-
-    def slope(x):  # fourth-order central difference: truncation ~ h^4
-        f = [p_det(param.at(x + k * h)) for k in (-2, -1, 1, 2)]
-        return (f[0] - 8 * f[1] + 8 * f[2] - f[3]) / (12 * h)
-
-    for f in (lambda x: p_det(param.at(x)), slope):
-        a, b = f(lo), f(hi)
-        if a * b < 0:
-            return float(brentq(f, lo, hi, xtol=xtol))
-    return tau
 
 
 def fold_platform(events: list, where: list, window: float, near_tol: float) -> list:

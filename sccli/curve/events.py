@@ -16,7 +16,7 @@ Test functions, all evaluated on accepted samples of :mod:`sccli.curve.trace`:
   row-normalised ``D_p phi``) changes sign between two samples, located by ``brentq``; or a
   local minimum of the ``p`` measure, located by bounded minimisation and, where ``D_p phi``
   only touches singularity, refined to the root of the slope of ``p_det``
-  (:func:`sccli.core.locate.touch`). A P point that the paper's S2 explains is folded into
+  (:meth:`sccli.core.locate.Param.touch`). A P point that the paper's S2 explains is folded into
   the S2 event (:func:`sccli.core.locate.fold_platform`).
 
 Location, classification and duplicate rules are the shared core :mod:`sccli.core.locate` (also
@@ -132,8 +132,26 @@ def _event(curve: Curve, found: locate.Found, arc: float) -> Event:
     )  # fmt: skip
 
 
-def _param(curve: Curve, point, lo: float, hi: float) -> locate.Param:
-    return locate.Param(point, curve.lin, lo, hi)
+def _param(curve: Curve, pieces: list) -> locate.Param:
+    """The parametrisation of one piece (``tau`` in ``[0, 1]``) or two consecutive pieces
+    (``[-1, 0]`` on the first, ``[0, 1]`` on the second), with the location loops compiled
+    when the curve's inner loops are (:mod:`sccli.kernels.locate`)."""
+    if curve.compiled is not None:
+        return curve.compiled.param(pieces)
+    return python_param(curve, pieces)
+
+
+def python_param(curve: Curve, pieces: list) -> locate.Param:
+    """:func:`_param` with the location loops in Python (on ``curve``'s evaluations)."""
+    chord = (curve.scale, pieces[0].normal)
+    if len(pieces) == 1:
+        return locate.Param(pieces[0].point, curve.lin, 0.0, 1.0, chord)
+    left, right = pieces
+
+    def point(tau):
+        return left.point(1.0 + tau) if tau < 0 else right.point(tau)
+
+    return locate.Param(point, curve.lin, -1.0, 1.0, chord)
 
 
 def piece_events(curve: Curve, a: Sample, b: Sample, tol: float, near_tol: float) -> list:
@@ -145,7 +163,7 @@ def _platform_events(curve: Curve, a: Sample, b: Sample, tol: float, near_tol: f
     """A P point where ``p_det`` changes sign between ``a`` and ``b``."""
     if not a.m.p_det * b.m.p_det < 0:  # False for NaN (D_p phi not square)
         return []
-    param = _param(curve, Piece(curve, a, b).point, 0.0, 1.0)
+    param = _param(curve, [Piece(curve, a, b)])
     test = "p_det (det of the row-normalised D_p phi) changes sign"
     found = locate.locate_platform_root(param, tol, near_tol, test, XTOL)
     return [] if found is None else [_event(curve, found, a.arc + found.tau * (b.arc - a.arc))]
@@ -155,19 +173,17 @@ def _sign_events(curve: Curve, a: Sample, b: Sample, tol: float, near_tol: float
     refine = None
     if a.sigma != b.sigma:
         test = "nu flips against the continued tangent"
-
-        def value(lin):
-            return float((lin.nu() * curve.scale) @ piece.normal)
+        value = "nu_chord"
 
         def refine(u):
             return polish_type_b(curve, u, reach=0.1 * piece.length)
     elif a.tangent[0] * b.tangent[0] < 0:
         test = "s component of the tangent changes sign"
-        value = locate.nu0
+        value = "nu0"
     else:
         return []
     piece = Piece(curve, a, b)
-    param = _param(curve, piece.point, 0.0, 1.0)
+    param = _param(curve, [piece])
     found = locate.locate_sign_change(param, value, tol, near_tol, test, XTOL, refine)
     return [] if found is None else [_event(curve, found, piece.arc(found.tau))]
 
@@ -190,11 +206,7 @@ def minimum_events(curve: Curve, samples: list, tol: float, near_tol: float) -> 
     def where(tau):
         return (left, 1.0 + tau) if tau < 0 else (right, tau)
 
-    def point(tau):
-        piece, lam = where(tau)
-        return piece.point(lam)
-
-    param = _param(curve, point, -1.0, 1.0)
+    param = _param(curve, [left, right])
     out = []
     for name in names:
         start = (0.0, values[name][1])

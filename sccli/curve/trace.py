@@ -303,7 +303,7 @@ class Piece:
             + (-2 * l3 + 3 * l2) * self.b.u
             + (l3 - l2) * self._tb
         )
-        return u + (lam * self.length - self.normal @ (u - self.a.u)) * self.normal
+        return u + (lam * self.length - _dot(self.normal, u - self.a.u)) * self.normal
 
     def point(self, lam: float) -> np.ndarray:
         """The curve point at ``lam``. Once points close on both sides have been computed
@@ -320,7 +320,7 @@ class Piece:
             ulo, uhi = self.point(lo), self.point(hi)
             w = (lam - lo) / (hi - lo)
             guess = ulo + w * (uhi - ulo)
-            guess += (lam * self.length - self.normal @ (guess - self.a.u)) * self.normal
+            guess += (lam * self.length - _dot(self.normal, guess - self.a.u)) * self.normal
         else:
             guess = self.guess(lam)
         u = self.curve.bordered_newton(guess, self.normal)
@@ -330,3 +330,10 @@ class Piece:
     def arc(self, lam: float) -> float:
         """Arc length at ``lam`` (linear in ``lam`` between the end samples)."""
         return self.a.arc + lam * (self.b.arc - self.a.arc)
+
+
+def _dot(a: np.ndarray, b: np.ndarray) -> float:
+    """``a . b`` summed in order (numpy sums fewer than eight terms in order; BLAS's ``@``
+    need not), as the compiled location loops do (:mod:`sccli.kernels.compiled.locate`):
+    both then compute the same points to the last bit."""
+    return float((a * b).sum())

@@ -30,12 +30,16 @@ def _model(mechanism, path):
     return _MODELS[key][2]
 
 
+def loaded_model(mechanism, path):
+    """The compiled kernels' :class:`~sccli.kernels.model.Model` of ``mechanism`` on ``path``,
+    or None (numba not loaded, or a mechanism or path they do not cover)."""
+    return _model(mechanism, path) if loaded() else None
+
+
 def linearize(mechanism, path, q):
     """:func:`sccli.core.sc.linearize` on the compiled kernels, or None (not loaded, or
     a mechanism or path they do not cover)."""
-    if not loaded():
-        return None
-    m = _model(mechanism, path)
+    m = loaded_model(mechanism, path)
     if m is None:
         return None
     from sccli.kernels.trace import linearization

@@ -2,7 +2,8 @@
 
 :class:`CompiledCurve` serves a :class:`~sccli.curve.trace.Curve` whose mechanism and path
 :func:`sccli.kernels.model.model` covers: ``residual``, the Newton correctors and ``lin`` run on
-the compiled kernels; the tracer, the event tests and the location logic stay as they are.
+the compiled kernels, and so do the location loops of its event tests (:meth:`param`); the
+tracer and the classification of located points stay in Python.
 """
 
 from __future__ import annotations
@@ -48,6 +49,13 @@ class CompiledCurve:
     def lin(self, u) -> sc.Linearization:
         q = np.asarray(u, dtype=float) / self.curve.scale
         return linearization(self.model, self.curve.mechanism, self.curve.path, q)
+
+    def param(self, pieces: list):
+        """One or two consecutive pieces of the curve with the location loops compiled
+        (:func:`sccli.kernels.locate.curve_param`)."""
+        from sccli.kernels.locate import curve_param
+
+        return curve_param(self.curve, self.model, pieces)
 
 
 def linearization(m: Model, mechanism, path, q) -> sc.Linearization:

@@ -24,6 +24,8 @@ import numpy as np
 
 from sccli.core import locate, sc
 from sccli.core.locate import BESIDE, fold_beside_s1, fold_platform
+from sccli.kernels.batched import loaded_model
+from sccli.kernels.locate import hermite_param
 
 #: Location tolerances in time (s): sign changes, minima.
 ROOT_XTOL = 1e-13
@@ -120,6 +122,7 @@ def raw_passages(
     if m is None:
         m = sc.measures(lin)
     nu0 = lin.nu()[:, 0]
+    model = loaded_model(mechanism, path)
 
     def interval(tau):
         return min(max(int(np.searchsorted(t, tau, side="right")) - 1, 0), len(t) - 2)
@@ -127,30 +130,32 @@ def raw_passages(
     def at(tau):
         return hermite(t, q, qdot, interval(tau), tau)
 
-    def param(lo, hi):
-        return locate.Param(
-            lambda tau: hermite_value(t, q, qdot, interval(tau), tau),
-            lambda x: sc.linearize(mechanism, path, x), lo, hi,
-        )  # fmt: skip
+    def one(x):
+        return sc.linearize(mechanism, path, x)
+
+    def point(tau):
+        return hermite_value(t, q, qdot, interval(tau), tau)
+
+    def param(first, last):  # samples first .. last, the location loops compiled if loaded
+        if model is not None:
+            return hermite_param(model, one, t, q, qdot, first, last)
+        return locate.Param(point, one, t[first], t[last])
 
     found = []
     for k in _from(np.flatnonzero(nu0[:-1] * nu0[1:] <= 0), first):
         test = "sign change of nu_0"
-        found.append(
-            locate.locate_sign_change(
-                param(t[k], t[k + 1]), locate.nu0, tol, near_tol, test, ROOT_XTOL
-            )
-        )
+        where = param(k, k + 1)
+        found.append(locate.locate_sign_change(where, "nu0", tol, near_tol, test, ROOT_XTOL))
     for k in _from(np.flatnonzero(m.p_det[:-1] * m.p_det[1:] < 0), first):  # never for NaN
         test = "sign change of p_det"
-        where = param(t[k], t[k + 1])
+        where = param(k, k + 1)
         found.append(locate.locate_platform_root(where, tol, near_tol, test, ROOT_XTOL))
     for name in locate.MINIMA + ("p",):
         values = np.asarray(getattr(m, name), dtype=float)
         for k in _from(locate.candidates(values, near_tol), first):
             if name == "p" and locate.crosses(m.p_det[k - 1 : k + 2]):
                 continue  # a crossing: located by the sign change of p_det above
-            where = param(t[k - 1], t[k + 1])
+            where = param(k - 1, k + 1)
             start = (float(t[k]), values[k])
             if name == "p":
                 found.append(locate.locate_platform_minimum(where, start, tol, near_tol, MIN_XTOL))
