@@ -25,7 +25,7 @@ from sccli.core import sc
 from sccli.core.text import vector
 from sccli.curve.events import Event, merge, minimum_events, piece_events
 from sccli.curve.stops import Termination, closure, collapse, periods, range_exit, stall_message
-from sccli.curve.trace import Curve, Piece, Sample, Stepper, start_sigma
+from sccli.curve.trace import Curve, Piece, Sample, Stepper, norm_seq, start_sigma
 
 SCHEMA = "sccli.classify/1"
 KINDS = ("S1", "S2", "S3", "S4", "P")
@@ -301,9 +301,21 @@ def _trace_into(samples, events, curve, u0, direction, st, arc_sign, toward=None
     periods_ = periods(curve)
     left = False
     lo, hi = curve.path.s_range
-    for _ in range(st.max_steps):
+    ends = (first, u0, periods_, lo, hi, st.max_arc, st.near_tol)
+    steps = 0
+    while steps < st.max_steps:
+        if curve.compiled is not None:  # the quiet steps (no test can fire) in one call
+            quiet, b, reason, left = curve.compiled.quiet(
+                stepper, samples, left, ends, st.max_steps - steps
+            )
+            samples += quiet
+            steps += len(quiet)
+            if b is None and not reason:
+                continue
+        else:
+            b, reason = stepper.advance()
+        steps += 1
         a = samples[-1]
-        b, reason = stepper.advance()
         if b is None:
             return samples, events, collapse(curve, a, reason, direction, st.tol)
         found = piece_events(curve, a, b, st.tol, st.near_tol)
@@ -324,7 +336,7 @@ def _trace_into(samples, events, curve, u0, direction, st, arc_sign, toward=None
         if left:
             stops += closure(piece, first, periods_)
         else:
-            left = float(np.linalg.norm(b.u - u0)) > 4 * piece.length
+            left = norm_seq(b.u - u0) > 4 * piece.length
         stops += range_exit(curve, piece, lo, hi)
         if abs(b.arc) >= st.max_arc:
             lam = (st.max_arc - abs(a.arc)) / (abs(b.arc) - abs(a.arc))

@@ -26,6 +26,7 @@ rejected step (corrector failed, or the tangent turned by more than ``MAX_ANGLE`
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -189,9 +190,9 @@ class Curve:
         lin = lin if lin is not None else self.lin(u)
         nu = lin.nu()
         nu_u = nu * self.scale
-        norm = float(np.linalg.norm(nu_u))
-        direction = nu_u / norm if norm > 0 else np.zeros_like(nu_u)
-        sigma = sign if previous is None else (1 if float(direction @ previous) >= 0 else -1)
+        size = norm_seq(nu_u)
+        direction = nu_u / size if size > 0 else np.zeros_like(nu_u)
+        sigma = sign if previous is None else (1 if dot_seq(direction, previous) >= 0 else -1)
         m = sc.measures(lin)
         return Sample(u, self.to_q(u), arc, sigma * direction, sigma, float(nu[0]), m, lin.eta)
 
@@ -245,23 +246,24 @@ class Stepper:
                 reason = "the corrector did not converge onto eta = 0"
                 self.h = 0.5 * h
                 continue
-            chord = float(np.linalg.norm(u - prev.u))
+            chord = norm_seq(u - prev.u)
             new = self.curve.sample(u, 0.0, prev.tangent)
             if self.curve.off(new.eta):
                 reason = "the corrector did not converge onto eta = 0"
                 self.h = 0.5 * h
                 continue
-            cos = float(abs(new.tangent @ prev.tangent))
+            cos = abs(dot_seq(new.tangent, prev.tangent))
             limit = self.cos_max if min(prev.m.nu, new.m.nu) < NEAR_B else self.cos_far
             # On a smooth arc the chord turns half as much as the tangent; a chord at a larger
             # angle to either end tangent means the corrector landed on another branch.
             along = (u - prev.u) / chord
-            bent = min(abs(along @ prev.tangent), abs(along @ new.tangent)) < limit
+            bent = min(abs(dot_seq(along, prev.tangent)), abs(dot_seq(along, new.tangent)))
+            bent = bent < limit
             if cos < limit or bent or not 0.5 * h <= chord <= 1.5 * h:
                 reason = "the curve turns too sharply for the step size"
                 self.h = 0.5 * h
                 continue
-            angle = float(np.arccos(min(cos, 1.0)))
+            angle = math.acos(min(cos, 1.0))  # libm, as the compiled loop
             arc = prev.arc + self.arc_sign * chord * (1.0 + angle**2 / 24.0)
             new = replace(new, arc=arc)
             # next step: aim at a turn of about half MAX_ANGLE (the turn grows like h)
@@ -289,7 +291,7 @@ class Piece:
     def __init__(self, curve: Curve, a: Sample, b: Sample):
         self.curve, self.a, self.b = curve, a, b
         chord = b.u - a.u
-        self.length = float(np.linalg.norm(chord))
+        self.length = norm_seq(chord)
         self.normal = chord / self.length
         self._ta = a.tangent * self.length
         self._tb = b.tangent * self.length
@@ -303,7 +305,7 @@ class Piece:
             + (-2 * l3 + 3 * l2) * self.b.u
             + (l3 - l2) * self._tb
         )
-        return u + (lam * self.length - _dot(self.normal, u - self.a.u)) * self.normal
+        return u + (lam * self.length - dot_seq(self.normal, u - self.a.u)) * self.normal
 
     def point(self, lam: float) -> np.ndarray:
         """The curve point at ``lam``. Once points close on both sides have been computed
@@ -320,7 +322,7 @@ class Piece:
             ulo, uhi = self.point(lo), self.point(hi)
             w = (lam - lo) / (hi - lo)
             guess = ulo + w * (uhi - ulo)
-            guess += (lam * self.length - _dot(self.normal, guess - self.a.u)) * self.normal
+            guess += (lam * self.length - dot_seq(self.normal, guess - self.a.u)) * self.normal
         else:
             guess = self.guess(lam)
         u = self.curve.bordered_newton(guess, self.normal)
@@ -332,8 +334,14 @@ class Piece:
         return self.a.arc + lam * (self.b.arc - self.a.arc)
 
 
-def _dot(a: np.ndarray, b: np.ndarray) -> float:
+def dot_seq(a: np.ndarray, b: np.ndarray) -> float:
     """``a . b`` summed in order (numpy sums fewer than eight terms in order; BLAS's ``@``
-    need not), as the compiled location loops do (:mod:`sccli.kernels.compiled.locate`):
-    both then compute the same points to the last bit."""
+    need not), as the compiled tracer and location loops do
+    (:mod:`sccli.kernels.compiled.trace`, :mod:`~sccli.kernels.compiled.locate`): both then
+    compute the same points to the last bit."""
     return float((a * b).sum())
+
+
+def norm_seq(a: np.ndarray) -> float:
+    """``|a|`` as :func:`dot_seq` sums."""
+    return math.sqrt(dot_seq(a, a))

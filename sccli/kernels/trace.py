@@ -11,8 +11,18 @@ from __future__ import annotations
 import numpy as np
 
 from sccli.core import sc
-from sccli.curve.trace import MAX_NEWTON
+from sccli.curve.trace import FAR_ANGLE, MAX_ANGLE, MAX_NEWTON, NEAR_B, Sample
+from sccli.kernels.locate import model_arrays
 from sccli.kernels.model import Model, model
+
+#: Most samples one compiled run of quiet steps writes (then it is called again).
+CHUNK = 256
+#: The messages of :meth:`sccli.curve.trace.Stepper.advance`, by the compiled reason code.
+REASONS = {
+    1: "the corrector did not converge onto eta = 0",
+    2: "the curve turns too sharply for the step size",
+    3: "step size collapsed",
+}
 
 
 class CompiledCurve:
@@ -49,6 +59,47 @@ class CompiledCurve:
     def lin(self, u) -> sc.Linearization:
         q = np.asarray(u, dtype=float) / self.curve.scale
         return linearization(self.model, self.curve.mechanism, self.curve.path, q)
+
+    def quiet(self, stepper, samples: list, left: bool, ends: tuple, budget: int):
+        """Quiet steps of ``stepper`` compiled (:func:`sccli.kernels.compiled.trace.run`):
+        those on which no event test and no stop of ``classify`` can fire.
+
+        ``samples``: the trace so far (its last is ``stepper.last``); ``left``: the trace has
+        left the start; ``ends = (first, u0, periods, s_lo, s_hi, max_arc, near_tol)``.
+        Returns ``(quiet, b, reason, left)``: the quiet samples, then the next sample for
+        Python to process (None when a step failed, ``reason`` then says why, or when
+        ``budget`` steps or a chunk were all quiet: ``reason`` empty).
+        """
+        from sccli.kernels.compiled import trace as loops
+
+        c, m = self.curve, self.model
+        first, u0, periods, s_lo, s_hi, max_arc, near_tol = ends
+        n1 = len(c.scale)
+        n, size = n1 - 1, (n1 - 1) * (len(m.tangent) + 6) + 5
+        rows = min(budget, CHUNK) + 2
+        rec = (np.empty((rows, n1)), np.empty((rows, n1)), np.empty(rows), np.empty(rows),
+               np.empty((rows, size)))  # fmt: skip
+        before = min(len(samples), 2)
+        for row, a in zip((1, 0), samples[::-1][:before], strict=False):
+            _load(rec, row, a, n)
+        consts = (
+            stepper.h_max, stepper.h_min, float(stepper.arc_sign), stepper.cos_max,
+            stepper.cos_far, c.length, c.xtol, c.eta_tol, float(MAX_NEWTON), NEAR_B,
+            MAX_ANGLE, FAR_ANGLE,
+        )  # fmt: skip
+        stops = (left, float(s_lo), float(s_hi), float(max_arc), first.u, first.tangent,
+                 periods, float(c.scale[0]))  # fmt: skip
+        bend = np.array(stepper.bend, dtype=float)
+        count, how, reason, h, left = loops.run(
+            model_arrays(m), c.scale, consts, rec, before, stepper.h, bend, u0, stops,
+            float(near_tol), int(budget),
+        )  # fmt: skip
+        stepper.h, stepper.bend = h, bend
+        new = [_sample(rec, r, n, c.scale) for r in range(2, 2 + count)]
+        b = new.pop() if how == loops.LOUD else None
+        if new or b is not None:
+            stepper.last = b if b is not None else new[-1]
+        return new, b, REASONS.get(reason, "") if how == loops.FAILED else "", bool(left)
 
     def param(self, pieces: list):
         """One or two consecutive pieces of the curve with the location loops compiled
@@ -93,3 +144,19 @@ def for_curve(curve) -> CompiledCurve | None:
     """A :class:`CompiledCurve` for ``curve``, or None when the kernels do not cover it."""
     m = model(curve.mechanism, curve.path)
     return None if m is None else CompiledCurve(curve, m)
+
+
+def _load(rec, row: int, a: Sample, n: int) -> None:
+    """Sample ``a`` into record ``row`` (what the quiet tests read of it)."""
+    U, T, SIG, ARC, B = rec
+    U[row], T[row], SIG[row], ARC[row] = a.u, a.tangent, a.sigma, a.arc
+    B[row, 6 * n + 1 : 6 * n + 5] = (a.m.s, a.m.nu, a.m.p, a.m.p_det)
+
+
+def _sample(rec, r: int, n: int, scale: np.ndarray) -> Sample:
+    """The :class:`Sample` of record row ``r``."""
+    U, T, SIG, ARC, B = rec
+    b = B[r]
+    s, nu, p, p_det = b[6 * n + 1 : 6 * n + 5]
+    m = sc.Measures(b[4 * n + 1 : 5 * n + 1], None, b[5 * n + 1 : 6 * n + 1], s, nu, p, p_det)
+    return Sample(U[r], U[r] / scale, float(ARC[r]), T[r], int(SIG[r]), float(b[3 * n]), m, b[:n])
