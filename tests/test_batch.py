@@ -38,6 +38,23 @@ def test_variants_equal_scenarios_loaded_one_by_one():
         assert v.path.describe() == one.path.describe()
 
 
+def test_variants_share_a_mechanism_only_where_its_block_is_equal():
+    """Variants of the path or start share one (immutable) mechanism and dynamics model; a
+    variant of the mechanism gets its own, equal to the one a one-by-one load builds."""
+    sets = [*VARIATIONS[:2], ["mechanism.legs.0.rod=1.2"], ["payload.mass=2"]]
+    variants = load_variants("five_bar_paper", sets)
+    assert variants[0].mechanism is variants[1].mechanism
+    assert variants[0].dynamics is variants[1].dynamics
+    assert variants[2].mechanism is not variants[0].mechanism
+    assert variants[3].mechanism is variants[0].mechanism
+    assert variants[3].dynamics is not variants[0].dynamics
+    for sets_, v in zip(sets, variants, strict=True):
+        one = load_scenario("five_bar_paper", sets_)
+        assert repr(v.mechanism) == repr(one.mechanism)
+        assert repr(v.dynamics) == repr(one.dynamics)
+        np.testing.assert_array_equal(v.q0, one.q0)
+
+
 def test_a_bad_variant_yields_its_error_and_the_others_still_load():
     variants = load_variants("five_bar_paper", [["path.angle=banana"], []], sets=["run.b=1"])
     assert isinstance(variants[0], SpecError) and "path.angle" in str(variants[0])

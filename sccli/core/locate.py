@@ -289,7 +289,7 @@ def fold_platform(events: list, where: list, window: float, near_tol: float) -> 
         if k in drop:
             continue
         note = "; ".join(x for x in (e.note, notes.get(k, "")) if x)
-        out.append(dataclasses.replace(e, note=note))
+        out.append(e if note == e.note else dataclasses.replace(e, note=note))
     return out
 
 
@@ -336,7 +336,7 @@ def fold_beside_s1(events: list, where: list, window: float, near_tol: float) ->
         label = events[i].point.label
         notes[j] = f"close to Type B ({label}, nu measure {nu:.3g} < {near_tol:g})"
     return [
-        dataclasses.replace(e, note=notes.get(k, e.note))
+        dataclasses.replace(e, note=notes[k]) if k in notes else e
         for k, e in enumerate(events)
         if k not in hosts
     ]

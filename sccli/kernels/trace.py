@@ -95,7 +95,7 @@ class CompiledCurve:
             float(near_tol), int(budget),
         )  # fmt: skip
         stepper.h, stepper.bend = h, bend
-        new = [_sample(rec, r, n, c.scale) for r in range(2, 2 + count)]
+        new = _samples(rec, count, n, c.scale)
         b = new.pop() if how == loops.LOUD else None
         if new or b is not None:
             stepper.last = b if b is not None else new[-1]
@@ -153,10 +153,16 @@ def _load(rec, row: int, a: Sample, n: int) -> None:
     B[row, 6 * n + 1 : 6 * n + 5] = (a.m.s, a.m.nu, a.m.p, a.m.p_det)
 
 
-def _sample(rec, r: int, n: int, scale: np.ndarray) -> Sample:
-    """The :class:`Sample` of record row ``r``."""
-    U, T, SIG, ARC, B = rec
-    b = B[r]
-    s, nu, p, p_det = b[6 * n + 1 : 6 * n + 5]
-    m = sc.Measures(b[4 * n + 1 : 5 * n + 1], None, b[5 * n + 1 : 6 * n + 1], s, nu, p, p_det)
-    return Sample(U[r], U[r] / scale, float(ARC[r]), T[r], int(SIG[r]), float(b[3 * n]), m, b[:n])
+def _samples(rec, count: int, n: int, scale: np.ndarray) -> list[Sample]:
+    """The :class:`Sample` of record rows ``2 .. count + 1`` (their arrays views of the
+    records, their numbers plain floats)."""
+    U, T, SIG, ARC, B = (x[2 : 2 + count] for x in rec)
+    Q = U / scale
+    theta, s_chain, eta = B[:, 4 * n + 1 : 5 * n + 1], B[:, 5 * n + 1 : 6 * n + 1], B[:, :n]
+    numbers = zip(SIG.tolist(), ARC.tolist(), B[:, 3 * n].tolist(),
+                  B[:, 6 * n + 1 : 6 * n + 5].tolist(), strict=True)  # fmt: skip
+    out = []
+    for r, (sigma, arc, nu0, (s, nu, p, p_det)) in enumerate(numbers):
+        m = sc.Measures(theta[r], None, s_chain[r], s, nu, p, p_det)
+        out.append(Sample(U[r], Q[r], arc, T[r], int(sigma), nu0, m, eta[r]))
+    return out

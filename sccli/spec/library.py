@@ -16,8 +16,10 @@ from sccli.spec.fields import Field, SpecError
 from sccli.spec.yamlio import read_yaml
 
 
+@cache
 def library_path() -> Path:
-    """``mechanisms.yaml``: inside the installed package, else at the source checkout's root."""
+    """``mechanisms.yaml``: inside the installed package, else at the source checkout's root
+    (looked up once: every scenario built names it)."""
     here = Path(__file__).resolve().parent.parent
     for candidate in (here / "mechanisms.yaml", here.parent / "mechanisms.yaml"):
         if candidate.is_file():

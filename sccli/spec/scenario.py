@@ -136,9 +136,16 @@ def read_scenario(name_or_path: str) -> tuple[dict, str, str]:
     return document, label, path.stem
 
 
-def build_scenario(f: Field, default_name: str = "scenario") -> Scenario:
+def build_scenario(f: Field, default_name: str = "scenario", built: dict | None = None) -> Scenario:
+    """The validated :class:`Scenario` of the document ``f``.
+
+    ``built``: mechanisms and dynamics models already built from equal document blocks
+    (:func:`sccli.spec.variants.load_variants` keeps one for its variants: those that change
+    only the path or the start share one mechanism; both are immutable).
+    """
     f.mapping(_TOP)
-    mechanism = build_mechanism(f["mechanism"])
+    mechanism = _once(built, ("mechanism", f.value.get("mechanism")),
+                      lambda: build_mechanism(f["mechanism"]))  # fmt: skip
     path = build_path(f["path"], mechanism)
     q0, note = build_start(f.get("start", {}), mechanism, path)
     run, options = f.get("run", {}).mapping(), f.get("classify", {}).mapping()
@@ -146,7 +153,9 @@ def build_scenario(f: Field, default_name: str = "scenario") -> Scenario:
     classify_options = classify_settings(options)
     classify_options.setdefault("direction", tracking_direction(mechanism, path, q0, settings))
     payload = f["payload"] if f.has("payload") else None
-    dynamics = build_dynamics(mechanism_block(f["mechanism"]), payload, mechanism)
+    blocks = ("dynamics", f.value.get("mechanism"), f.value.get("payload"))
+    dynamics = _once(built, blocks, lambda: build_dynamics(mechanism_block(f["mechanism"]),
+                                                           payload, mechanism))  # fmt: skip
     return Scenario(
         name=f.get("name", default_name).string(),
         description=f.get("description", "").string(),
@@ -162,6 +171,16 @@ def build_scenario(f: Field, default_name: str = "scenario") -> Scenario:
         document=f.value,
         dynamics=dynamics,
     )
+
+
+def _once(built: dict | None, block: tuple, make):
+    """``make()``, or what it made for an equal document ``block`` before (``built``)."""
+    if built is None:
+        return make()
+    key = repr(block)
+    if key not in built:
+        built[key] = make()
+    return built[key]
 
 
 def tracking_direction(mechanism: Mechanism, path, q0: np.ndarray, run: RunSettings) -> int:

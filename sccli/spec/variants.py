@@ -43,10 +43,11 @@ def load_variants(
     """
     document, label, stem = read_scenario(source)
     out: list[Scenario | SpecError] = []
+    built: dict = {}  # mechanisms and dynamics of equal blocks, built once
     for variation in variations:
         try:
             doc = apply_overrides(document, [*sets, *variation], library_entry)
-            out.append(build_scenario(Field(doc, "", label), default_name=stem))
+            out.append(build_scenario(Field(doc, "", label), default_name=stem, built=built))
         except SpecError as e:
             out.append(e)
     return out
