@@ -47,7 +47,7 @@ _GOLDEN = 0.5 * (3.0 - math.sqrt(5.0))
 FOUND, NO_CONVERGENCE = 0, 1
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _dot(a, b):
     total = 0.0
     for i in range(len(a)):
@@ -55,7 +55,7 @@ def _dot(a, b):
     return total
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _piece_point(par, model, j, lam):
     """Piece ``j``'s curve point at ``lam`` (:meth:`sccli.curve.trace.Piece.point`)."""
     geo, aux, seen_lam, seen_x, seen_n, cscale = par[2], par[3], par[4], par[5], par[6], par[7]
@@ -105,7 +105,7 @@ def _piece_point(par, model, j, lam):
     return x
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _hermite_point(par, tau):
     """The Hermite interpolant of the samples at ``tau`` (:func:`hermite_value`)."""
     geo, t = par[2], par[3]
@@ -123,7 +123,7 @@ def _hermite_point(par, tau):
     return out
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def point(par, model, tau):
     """The parametrisation's point at ``tau``."""
     if par[0] == HERMITE:
@@ -135,7 +135,7 @@ def point(par, model, tau):
     return _piece_point(par, model, 0, tau)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _evaluate(par, model, tau, buf):
     """:func:`evaluate_one` at the point ``tau`` into ``buf``."""
     x = point(par, model, tau)
@@ -147,7 +147,7 @@ def _evaluate(par, model, tau, buf):
     evaluate_one(chains, u, x, tangent, w, scale, buf)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _plain(par, model, test, tau, buf):
     """A test function other than :data:`SLOPE` at ``tau``."""
     _evaluate(par, model, tau, buf)
@@ -165,7 +165,7 @@ def _plain(par, model, test, tau, buf):
     return buf[6 * n + 1 + (test - S)]  # the s, nu and p measures
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def value(par, model, test, tau, h, buf):
     """The test function ``test`` at ``tau`` (``h``: the difference step of :data:`SLOPE`,
     as :func:`sccli.core.locate.Param.touch` takes it)."""
@@ -178,7 +178,7 @@ def value(par, model, test, tau, h, buf):
     return (f0 - 8 * f1 + 8 * f2 - f3) / (12 * h)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _ratio(num, den):
     """``num / den`` as C computes it (:func:`sccli.core.brent._ratio`)."""
     if den == 0:
@@ -229,7 +229,7 @@ def brentq(par, model, test, a, b, xtol, h, buf):
     return xcur, NO_CONVERGENCE
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _sign(x):
     return x if x != x else (-1.0 if x < 0 else 1.0)
 
@@ -298,14 +298,14 @@ def fminbound(par, model, test, lo, hi, xatol, buf):
     return xf, fx
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _buffer(model):
     """Scratch for :func:`evaluate_one` of the model's points."""
     n, dof = model[0].shape[0], len(model[2])
     return np.empty(n * (dof + 6) + 5)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def root(par, model, test, lo, hi, xtol):
     """``tau`` where ``test`` changes sign on ``[lo, hi]``: ``(tau, status)``, as
     :meth:`sccli.core.locate.Param.root` (an end when the ends do not bracket a root)."""
@@ -318,7 +318,7 @@ def root(par, model, test, lo, hi, xtol):
     return brentq(par, model, test, lo, hi, xtol, 0.0, buf)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def minimum(par, model, test, lo, hi, start_tau, start_value, xtol):
     """``tau`` of the smallest ``test`` measure on ``[lo, hi]``, as
     :meth:`sccli.core.locate.Param.minimum` (the start when the minimiser does no better)."""
@@ -326,7 +326,7 @@ def minimum(par, model, test, lo, hi, start_tau, start_value, xtol):
     return x if fx <= start_value else start_tau
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def touch(par, model, lo, hi, tau, xtol, touch_step):
     """``tau`` of an exact platform singularity refined, as
     :meth:`sccli.core.locate.Param.touch`: ``(tau, status)``."""

@@ -6,7 +6,8 @@ back to Python, which processes it as every step was processed before.
 Samples are records in arrays: ``u, tangent (K, n+1)``, ``sigma, arc (K,)`` and the
 :func:`~sccli.kernels.compiled.linear.evaluate_one` buffer of each (``eta``, ``nu``, the
 measures). Rows 0 and 1 hold the two samples before the run (row 0 only read when
-``before > 1``); a run writes from row 2.
+``before > 1``); a run writes from row 2. Divisions follow numpy's rules (``inf``/NaN, no
+exception), as the Python stepper's arrays do.
 """
 
 from __future__ import annotations
@@ -25,7 +26,7 @@ ACCEPTED, CORRECTOR, SHARP, COLLAPSED = 0, 1, 2, 3
 LOUD, FAILED, BUDGET = 0, 1, 2
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _dot(a, b):
     total = 0.0
     for i in range(len(a)):
@@ -33,7 +34,7 @@ def _dot(a, b):
     return total
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def orient(model, cscale, u, previous, buf, tangent):
     """:meth:`sccli.curve.trace.Curve.sample` at scaled ``u``: ``buf`` and the unit tangent
     oriented along ``previous`` into ``tangent``; returns ``sigma``."""
@@ -55,7 +56,7 @@ def orient(model, cscale, u, previous, buf, tangent):
     return sigma
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _off(eta, limit):
     """``max |eta| > limit`` as numpy's (a NaN makes the maximum NaN: not off)."""
     off = False
@@ -66,7 +67,7 @@ def _off(eta, limit):
     return off
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def advance(model, cscale, consts, pu, pt, pnu, parc, h, bend, u_out, t_out, buf):
     """One accepted step from the sample ``pu, pt`` (``pnu``: its ``nu`` measure, ``parc``:
     its arc length), :meth:`sccli.curve.trace.Stepper.advance` step for step, into
@@ -125,14 +126,14 @@ def advance(model, cscale, consts, pu, pt, pnu, parc, h, bend, u_out, t_out, buf
     return (reason if reason != ACCEPTED else COLLAPSED), 0, parc, h
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _candidate(va, vm, vb, near_tol):
     """:func:`sccli.core.locate.candidates` on three values."""
     da, db = va - vm, vb - vm
     return vm < va and vm <= vb and vm - (db if db > da else da) < near_tol
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _loud(rec, r, before, n, near_tol, stops):
     """Can an event test or a stop fire on the step from row ``r - 1`` to row ``r``?
 
@@ -165,7 +166,7 @@ def _loud(rec, r, before, n, near_tol, stops):
     return False
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def run(model, cscale, consts, rec, before, h, bend, u0, stops, near_tol, budget):
     """Quiet steps from row 1 until a loud one (:func:`_loud`), a failed step or ``budget``
     steps: ``(rows written, how, reason, h, left)``; the loud step's sample is the last row.
