@@ -18,7 +18,7 @@ from test_kernels import TRANSLATING, scenario  # noqa: E402
 
 from sccli.curve.classify import Settings, classify  # noqa: E402
 from sccli.curve.stops import periods  # noqa: E402
-from sccli.curve.trace import Curve, Stepper, start_sigma  # noqa: E402
+from sccli.curve.trace import ALL_TESTS, Curve, Stepper, start_sigma  # noqa: E402
 from sccli.kernels.model import model  # noqa: E402
 from sccli.kernels.trace import CompiledCurve, for_curve  # noqa: E402
 from sccli.spec import known_scenarios, load_scenario  # noqa: E402
@@ -30,7 +30,7 @@ ULPS = 1e-15
 def python_steps(self, stepper, samples, left, ends, budget):
     """:meth:`CompiledCurve.quiet` replaced by one Python step: nothing is quiet."""
     b, reason = stepper.advance()
-    return [], b, reason, left
+    return [], b, reason, left, ALL_TESTS
 
 
 def same(a, b):
@@ -79,7 +79,7 @@ def test_compiled_steps_are_the_python_steps(name):
     ends = (first, u0, periods(curve), -math.inf, math.inf, math.inf, -math.inf)
     got = [first]
     while len(got) < len(want):
-        quiet, b, reason, _ = curve.compiled.quiet(fast, got, False, ends, len(want) - len(got))
+        quiet, b, reason, _, _ = curve.compiled.quiet(fast, got, False, ends, len(want) - len(got))
         got += quiet + ([b] if b is not None else [])
         assert not reason
     assert len(got) == len(want)

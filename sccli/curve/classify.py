@@ -25,7 +25,18 @@ from sccli.core import sc
 from sccli.core.text import vector
 from sccli.curve.events import Event, merge, minimum_events, piece_events
 from sccli.curve.stops import Termination, closure, collapse, periods, range_exit, stall_message
-from sccli.curve.trace import Curve, Piece, Sample, Stepper, norm_seq, start_sigma
+from sccli.curve.trace import (
+    ALL_TESTS,
+    MINIMA,
+    NEAR_START,
+    SIGNS,
+    Curve,
+    Piece,
+    Sample,
+    Stepper,
+    norm_seq,
+    start_sigma,
+)
 
 SCHEMA = "sccli.classify/1"
 KINDS = ("S1", "S2", "S3", "S4", "P")
@@ -305,7 +316,7 @@ def _trace_into(samples, events, curve, u0, direction, st, arc_sign, toward=None
     steps = 0
     while steps < st.max_steps:
         if curve.compiled is not None:  # the quiet steps (no test can fire) in one call
-            quiet, b, reason, left = curve.compiled.quiet(
+            quiet, b, reason, left, why = curve.compiled.quiet(
                 stepper, samples, left, ends, st.max_steps - steps
             )
             samples += quiet
@@ -313,12 +324,12 @@ def _trace_into(samples, events, curve, u0, direction, st, arc_sign, toward=None
             if b is None and not reason:
                 continue
         else:
-            b, reason = stepper.advance()
+            (b, reason), why = stepper.advance(), ALL_TESTS
         steps += 1
         a = samples[-1]
         if b is None:
             return samples, events, collapse(curve, a, reason, direction, st.tol)
-        found = piece_events(curve, a, b, st.tol, st.near_tol)
+        found = piece_events(curve, a, b, st.tol, st.near_tol) if why & SIGNS else []
         if a.sigma != b.sigma and not any(e.relation == "B" and not e.near for e in found):
             # nu flipped, yet no point with nu = 0 lies between: a jump to a nearby branch
             # (two branches pass close, as near an S3), not a crossing. Step again, shorter.
@@ -326,7 +337,7 @@ def _trace_into(samples, events, curve, u0, direction, st, arc_sign, toward=None
             if chord > 1e-6 * curve.length:
                 stepper.retry(a, 0.25 * chord)
                 continue
-        if len(samples) >= 2:
+        if len(samples) >= 2 and why & MINIMA:
             found += minimum_events(curve, [samples[-2], a, b], st.tol, st.near_tol)
         piece = Piece(curve, a, b)
         stops = []
@@ -334,7 +345,7 @@ def _trace_into(samples, events, curve, u0, direction, st, arc_sign, toward=None
             if e.relation == "B" and not e.near:
                 stops.append((abs(e.arc), "stalled", stall_message(e), curve.to_u(e.q)))
         if left:
-            stops += closure(piece, first, periods_)
+            stops += closure(piece, first, periods_) if why & NEAR_START else []
         else:
             left = norm_seq(b.u - u0) > 4 * piece.length
         stops += range_exit(curve, piece, lo, hi)

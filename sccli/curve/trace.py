@@ -41,6 +41,11 @@ FAR_ANGLE = 0.9
 NEAR_B = 0.1
 #: Newton iterations allowed in one corrector run.
 MAX_NEWTON = 8
+#: Which of classify's tests a step can fire (the compiled stepper says which; a step taken
+#: in Python: all): a sign change (S1, Type B, P), a minimum of a measure, the closure of the
+#: curve, leaving the path's range or the arc length limit.
+SIGNS, MINIMA, NEAR_START, BOUNDS = 1, 2, 4, 8
+ALL_TESTS = SIGNS | MINIMA | NEAR_START | BOUNDS
 
 
 @dataclass(frozen=True)

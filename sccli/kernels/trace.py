@@ -66,9 +66,10 @@ class CompiledCurve:
 
         ``samples``: the trace so far (its last is ``stepper.last``); ``left``: the trace has
         left the start; ``ends = (first, u0, periods, s_lo, s_hi, max_arc, near_tol)``.
-        Returns ``(quiet, b, reason, left)``: the quiet samples, then the next sample for
+        Returns ``(quiet, b, reason, left, why)``: the quiet samples, then the next sample for
         Python to process (None when a step failed, ``reason`` then says why, or when
-        ``budget`` steps or a chunk were all quiet: ``reason`` empty).
+        ``budget`` steps or a chunk were all quiet: ``reason`` empty), and which tests that
+        step can fire (:data:`sccli.curve.trace.SIGNS` ...).
         """
         from sccli.kernels.compiled import trace as loops
 
@@ -90,7 +91,7 @@ class CompiledCurve:
         stops = (left, float(s_lo), float(s_hi), float(max_arc), first.u, first.tangent,
                  periods, float(c.scale[0]))  # fmt: skip
         bend = np.array(stepper.bend, dtype=float)
-        count, how, reason, h, left = loops.run(
+        count, how, reason, h, left, why = loops.run(
             model_arrays(m), c.scale, consts, rec, before, stepper.h, bend, u0, stops,
             float(near_tol), int(budget),
         )  # fmt: skip
@@ -99,7 +100,8 @@ class CompiledCurve:
         b = new.pop() if how == loops.LOUD else None
         if new or b is not None:
             stepper.last = b if b is not None else new[-1]
-        return new, b, REASONS.get(reason, "") if how == loops.FAILED else "", bool(left)
+        reason = REASONS.get(reason, "") if how == loops.FAILED else ""
+        return new, b, reason, bool(left), int(why)
 
     def param(self, pieces: list):
         """One or two consecutive pieces of the curve with the location loops compiled

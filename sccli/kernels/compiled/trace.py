@@ -17,6 +17,7 @@ import math
 import numpy as np
 from numba import njit
 
+from sccli.curve.trace import BOUNDS, MINIMA, NEAR_START, SIGNS
 from sccli.kernels.compiled.correct import newton
 from sccli.kernels.compiled.linear import evaluate_one
 
@@ -135,23 +136,25 @@ def _candidate(va, vm, vb, near_tol):
 
 @njit(cache=True, error_model="numpy")
 def _loud(rec, r, before, n, near_tol, stops):
-    """Can an event test or a stop fire on the step from row ``r - 1`` to row ``r``?
+    """Which tests of classify can fire on the step from row ``r - 1`` to row ``r``: a sum of
+    :data:`~sccli.curve.trace.SIGNS` ... :data:`~sccli.curve.trace.BOUNDS` (0: a quiet step).
 
     ``stops = (left, s_lo, s_hi, max_arc, first_u, first_t, periods, cscale0)``.
     """
     U, T, SIG, ARC, B = rec
     a, b = r - 1, r
+    why = 0
     if SIG[a] != SIG[b] or T[a, 0] * T[b, 0] < 0 or B[a, 6 * n + 4] * B[b, 6 * n + 4] < 0:
-        return True  # nu flips, the tangent's s component or p_det changes sign
+        why |= SIGNS  # nu flips, the tangent's s component or p_det changes sign
     if before > 1 or r > 2:
         for k in range(3):  # the s, nu and p measures: a minimum at row a?
             j = 6 * n + 1 + k
             if _candidate(B[a - 1, j], B[a, j], B[b, j], near_tol):
-                return True
+                why |= MINIMA
     left, s_lo, s_hi, max_arc, first_u, first_t, periods, cscale0 = stops
     s_b = U[b, 0] / cscale0
     if not s_lo <= s_b <= s_hi or abs(ARC[b]) >= max_arc:
-        return True
+        why |= BOUNDS
     if left:  # near the start again (a superset of stops.closure's test)
         chord, gap = 0.0, 0.0
         for i in range(U.shape[1]):
@@ -162,14 +165,15 @@ def _loud(rec, r, before, n, near_tol, stops):
             chord += step * step
             gap += off * off
         if gap <= 1.21 * chord:
-            return True
-    return False
+            why |= NEAR_START
+    return why
 
 
 @njit(cache=True, error_model="numpy")
 def run(model, cscale, consts, rec, before, h, bend, u0, stops, near_tol, budget):
     """Quiet steps from row 1 until a loud one (:func:`_loud`), a failed step or ``budget``
-    steps: ``(rows written, how, reason, h, left)``; the loud step's sample is the last row.
+    steps: ``(rows written, how, reason, h, left, why)``; the loud step's sample is the last
+    row, ``why`` says which tests it can fire.
 
     ``rec = (U, T, SIG, ARC, B)``, ``before``: samples before the run (1 or 2).
     """
@@ -183,11 +187,12 @@ def run(model, cscale, consts, rec, before, h, bend, u0, stops, near_tol, budget
             model, cscale, consts, U[p], T[p], B[p, 6 * n + 2], ARC[p], h, bend, U[r], T[r], B[r]
         )
         if reason != ACCEPTED:
-            return r - 2, FAILED, reason, h, left
+            return r - 2, FAILED, reason, h, left, 0
         SIG[r], ARC[r] = sigma, arc
         here = (left, stops[1], stops[2], stops[3], stops[4], stops[5], stops[6], stops[7])
-        if _loud(rec, r, before, n, near_tol, here):
-            return r - 1, LOUD, ACCEPTED, h, left
+        why = _loud(rec, r, before, n, near_tol, here)
+        if why:
+            return r - 1, LOUD, ACCEPTED, h, left, why
         if not left:
             gap, chord = 0.0, 0.0
             for i in range(U.shape[1]):  # as classify: |b - u0| > 4 |b - a|
@@ -196,4 +201,4 @@ def run(model, cscale, consts, rec, before, h, bend, u0, stops, near_tol, budget
                 chord += step * step
             left = math.sqrt(gap) > 4 * math.sqrt(chord)
         r += 1
-    return r - 2, BUDGET, ACCEPTED, h, left
+    return r - 2, BUDGET, ACCEPTED, h, left, 0
