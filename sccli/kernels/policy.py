@@ -23,7 +23,7 @@ COMPILE_COST = 15.0
 #: The modules of :mod:`sccli.kernels.compiled` whose functions numba caches for the
 #: kernels' choice (the CSV formatter, ``text``, is judged on its own by
 #: :mod:`sccli.report.trajectory`: a run that writes npz never compiles it).
-COMPILED_MODULES = ("field", "correct", "linalg", "linear", "measure")
+COMPILED_MODULES = ("field", "correct", "linalg", "linear", "measure", "locate", "trace")
 #: Once numba is loaded in the process, work above this (s) runs compiled (call overhead).
 LOADED_COST = 1e-3
 
