@@ -11,14 +11,22 @@ import math
 import subprocess
 import sys
 from fractions import Fraction
+from importlib.util import find_spec
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-pytest.importorskip("numba")
+pytestmark = pytest.mark.skipif(find_spec("numba") is None, reason="numba is not installed")
 
-from sccli.kernels.compiled import text  # noqa: E402
+
+def formatter():
+    """:mod:`sccli.kernels.compiled.text`, imported when a test runs (importing it at
+    collection would load the compiled kernels for every other test module)."""
+    from sccli.kernels.compiled import text
+
+    return text
+
 
 RNG = np.random.default_rng(20261216)
 
@@ -30,15 +38,15 @@ def python_rows(data: np.ndarray) -> bytes:
 
 
 def compiled_rows(data: np.ndarray) -> bytes:
-    return b"".join(bytes(piece) for piece in text.csv_pieces(data))
+    return b"".join(bytes(piece) for piece in formatter().csv_pieces(data))
 
 
 def left_to_python(values: np.ndarray) -> np.ndarray:
     """The values of ``values`` the fast path leaves to Python's ``%``."""
     data = np.ascontiguousarray(values, dtype=float).reshape(-1, 1)
-    buf = np.empty(len(data) * (text.WIDTH + 1), dtype=np.uint8)
+    buf = np.empty(len(data) * (formatter().WIDTH + 1), dtype=np.uint8)
     hard = np.empty((len(data), 2), dtype=np.int64)
-    count = text.format_rows(data, buf, hard)[1]
+    count = formatter().format_rows(data, buf, hard)[1]
     return data.ravel()[hard[:count, 1]]
 
 
@@ -76,7 +84,7 @@ def test_random_moderate_values():
     assert_same(values)
     left = left_to_python(values)  # ties: above 1e10 a double holds few binary places
     assert len(left) < 0.01 * len(values)
-    assert all(distance_to_tie(x) < text.TIE for x in left)
+    assert all(distance_to_tie(x) < formatter().TIE for x in left)
 
 
 def test_short_decimals_and_trajectory_like_columns():
@@ -159,6 +167,7 @@ def test_every_decimal_exponent_and_the_edges_of_the_fast_range():
     powers = np.array([float(f"1e{k}") for k in range(-330, 308)])
     spread = RNG.uniform(1, 1.7, powers.size)
     values = np.concatenate([1.5 * powers, 1.25 * powers, spread * powers])
+    text = formatter()
     edges = [text.FAST_MIN, text.FAST_MAX, 5e-324, 2.2250738585072014e-308, 1.7976931348623157e308]
     with np.errstate(over="ignore"):  # the largest double's neighbour above is inf
         near = [np.nextafter(e, d) for e in edges for d in (-np.inf, np.inf)]
@@ -174,7 +183,7 @@ def test_special_values():
 
 
 def test_blocks_longer_than_one_buffer_and_empty_blocks():
-    data = RNG.standard_normal((3 * text.BLOCK + 17, 5))
+    data = RNG.standard_normal((3 * formatter().BLOCK + 17, 5))
     data[::997, 2] = 1234567890123455.0  # Python's values spliced into several blocks
     assert compiled_rows(data) == python_rows(data)
     assert compiled_rows(np.empty((0, 5))) == b""
