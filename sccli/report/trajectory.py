@@ -61,9 +61,11 @@ def compiled_text(values: int) -> bool:
     mode = policy.choice()
     if mode == "numpy" or not policy.available():
         return False
+    if mode == "numba":
+        return True
     python = values * PYTHON_FORMAT
-    if mode == "numba" or python <= TEXT_LOADED:  # (the least it costs: no cache look-up)
-        return mode == "numba"
+    if python <= TEXT_LOADED:  # below the least it costs: no need to look at the cache
+        return False
     cost = TEXT_LOADED if policy.loaded() else TEXT_LOAD
     if not policy.cached(("text",)):
         cost += TEXT_COMPILE
@@ -88,7 +90,8 @@ class CsvTrajectory:
         self.columns = csv_columns(n) + list(extra)
         self.file = Staged(Path(folder) / self.name, binary=True)
         self.row = ",".join(["%.15g"] * len(self.columns)) + "\n"
-        self.rows, self.written, self.background = rows, 0, None
+        self.rows, self.written = rows, 0
+        self.pieces = self.background = None  # the compiled formatter, once it pays
         try:
             self.file.write((",".join(self.columns) + "\n").encode())
         except BaseException:
