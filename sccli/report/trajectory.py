@@ -108,7 +108,7 @@ class CsvTrajectory:
         if self.background is None and compiled_text(values):
             from sccli.kernels.compiled.text import csv_pieces
 
-            self.pieces, self.background = csv_pieces, Background(self.file)
+            self.pieces, self.background = csv_pieces, Background(self.file, depth=1)
         if self.background is None:
             self.file.write(((self.row * len(data)) % tuple(data.ravel().tolist())).encode())
         else:

@@ -231,7 +231,7 @@ def format_rows(data, buf, hard):
 
 
 #: Rows formatted per call of :func:`format_rows` (its buffers are reused).
-BLOCK = 8192
+BLOCK = 2048
 
 
 def csv_pieces(data: np.ndarray):
