@@ -39,9 +39,11 @@ COMMA, NEWLINE, ZERO, POINT, MINUS, PLUS, E = (ord(c) for c in ",\n0.-+e")
 LETTER_N, LETTER_A, LETTER_I, LETTER_F = (ord(c) for c in "naif")
 #: Unsigned powers of ten for the digit split (unsigned division by a constant is a
 #: multiplication; signed floor division needs sign fix-ups, twice the time).
-U1, U2, U4, U8 = (np.uint64(10**k) for k in (1, 2, 4, 8))
+U2, U4, U8 = (np.uint64(10**k) for k in (2, 4, 8))
 #: ``"00" .. "99"``: two digits at a time.
 PAIRS = np.frombuffer("".join(f"{i:02d}" for i in range(100)).encode(), dtype=np.uint8)
+#: Trailing zeros of each pair ``"00" .. "99"`` (2 for ``"00"``).
+PAIR_ZEROS = np.array([len(f"{i:02d}") - len(f"{i:02d}".rstrip("0")) for i in range(100)])
 
 
 def _powers(first: int, last: int) -> tuple[np.ndarray, np.ndarray]:
@@ -117,8 +119,8 @@ def _pair(buf, at, v):
 
 @njit(cache=True, inline="always")
 def _fifteen(buf, at, n0):
-    """The 15 digits of ``0 <= n0 < 10**15`` into ``buf[at:at + 15]``; returns how many of
-    them are trailing zeros."""
+    """The 15 digits of ``0 <= n0 < 10**15`` into ``buf[at:at + 15]``, two at a time
+    (``ddd dd dd dd dd dd dd``); returns how many of them are trailing zeros."""
     n = uint64(n0)
     a = n // U8
     b = n - U8 * a
@@ -126,30 +128,29 @@ def _fifteen(buf, at, n0):
     a2 = a - U4 * a1
     b1 = b // U4
     b2 = b - U4 * b1
-    p = a1 // U2
-    buf[at] = uint8(ZERO + p)
-    _pair(buf, at + 1, a1 - U2 * p)
-    p = a2 // U2
-    _pair(buf, at + 3, p)
-    _pair(buf, at + 5, a2 - U2 * p)
-    p = b1 // U2
-    _pair(buf, at + 7, p)
-    _pair(buf, at + 9, b1 - U2 * p)
-    p = b2 // U2
-    _pair(buf, at + 11, p)
-    _pair(buf, at + 13, b2 - U2 * p)
-    zeros = 0
-    if n % U8 == 0:
-        zeros += 8
-        n //= U8
-    if n % U4 == 0:
-        zeros += 4
-        n //= U4
-    if n % U2 == 0:
-        zeros += 2
-        n //= U2
-    if n % U1 == 0:
-        zeros += 1
+    h1, h2, h3, h4 = a1 // U2, a2 // U2, b1 // U2, b2 // U2
+    l1, l2, l3, l4 = a1 - U2 * h1, a2 - U2 * h2, b1 - U2 * h3, b2 - U2 * h4
+    buf[at] = uint8(ZERO + h1)
+    _pair(buf, at + 1, l1)
+    _pair(buf, at + 3, h2)
+    _pair(buf, at + 5, l2)
+    _pair(buf, at + 7, h3)
+    _pair(buf, at + 9, l3)
+    _pair(buf, at + 11, h4)
+    _pair(buf, at + 13, l4)
+    zeros = PAIR_ZEROS[l4]  # from the last pair on, while pairs are all zeros
+    if l4 == 0:
+        zeros += PAIR_ZEROS[h4]
+        if h4 == 0:
+            zeros += PAIR_ZEROS[l3]
+            if l3 == 0:
+                zeros += PAIR_ZEROS[h3]
+                if h3 == 0:
+                    zeros += PAIR_ZEROS[l2]
+                    if l2 == 0:
+                        zeros += PAIR_ZEROS[h2]
+                        if h2 == 0:
+                            zeros += PAIR_ZEROS[l1]  # h1 (the first digit) is never 0
     return zeros
 
 
