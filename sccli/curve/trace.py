@@ -298,17 +298,17 @@ class Piece:
         chord = b.u - a.u
         self.length = norm_seq(chord)
         self.normal = chord / self.length
-        self._ta = a.tangent * self.length
-        self._tb = b.tangent * self.length
+        #: the end tangents scaled by the chord length (the Hermite guess's)
+        self.ta, self.tb = a.tangent * self.length, b.tangent * self.length
         self._seen: dict[float, np.ndarray] = {}
 
     def guess(self, lam: float) -> np.ndarray:
         l2, l3 = lam * lam, lam * lam * lam
         u = (
             (2 * l3 - 3 * l2 + 1) * self.a.u
-            + (l3 - 2 * l2 + lam) * self._ta
+            + (l3 - 2 * l2 + lam) * self.ta
             + (-2 * l3 + 3 * l2) * self.b.u
-            + (l3 - l2) * self._tb
+            + (l3 - l2) * self.tb
         )
         return u + (lam * self.length - dot_seq(self.normal, u - self.a.u)) * self.normal
 

@@ -85,7 +85,7 @@ def curve_param(curve, m, pieces: list, cap: int | None = None) -> CompiledParam
     geo = np.empty((5 * 2, len(curve.scale)))
     lengths = [p.length for p in pieces] + [0.0] * (2 - count)
     for j, p in enumerate(pieces):
-        geo[5 * j : 5 * j + 5] = (p.a.u, p.b.u, p._ta, p._tb, p.normal)
+        geo[5 * j : 5 * j + 5] = (p.a.u, p.b.u, p.ta, p.tb, p.normal)
     geo[5 * count :] = 0.0
     aux = np.array([*lengths, curve.length, curve.xtol, curve.eta_tol])
     cap = cap or CAP

@@ -33,7 +33,9 @@ CURVE, HERMITE = 0, 1
 #: Test functions: ``nu_0``, ``nu_u . chord`` (piece 0's normal), ``p_det``, the ``s``,
 #: ``nu`` and ``p`` measures, and the slope of ``p_det`` (fourth-order central differences).
 NU0, NU_CHORD, P_DET, S, NU, P, SLOPE = range(7)
-#: Points a piece keeps (Python's cache keeps all; no location here comes near this many).
+#: Points a piece keeps (Python's cache keeps all): more than the locations on one piece can
+#: ask for (three bounded minimisations of at most 500 points, a touch refinement of at most
+#: 400, a root of at most 102).
 CAP = 2048
 #: Iterations of the bordered Newton corrector of a piece point (Curve.bordered_newton).
 BORDERED_ITERS = 30
