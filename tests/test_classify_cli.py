@@ -199,6 +199,9 @@ def test_numerical_failure_exits_3_and_keeps_events(tmp_path, monkeypatch):
             return super().advance()
 
     monkeypatch.setattr(classify_module, "Stepper", Failing)
+    # the Python stepper (once another test module has loaded the compiled kernels, classify
+    # would step compiled and never call the failing advance)
+    monkeypatch.setenv("SCCLI_KERNELS", "numpy")
     res = run("five_bar_paper", "--direction", "+1", "--out", str(tmp_path), "--quiet")
     assert res.exit_code == 3
     assert "numerical failure at s =" in res.stderr and "injected corrector failure" in res.stderr
