@@ -17,7 +17,7 @@ from sccli.kernels.compiled.field import (
     NONFINITE,
     OK,
     STOPPED,
-    field,
+    finite,
     point,
     profile,
     profiles,
@@ -41,7 +41,7 @@ from sccli.kernels.compiled.measure import (
 __all__ = [
     "DIVISION", "DOMAIN", "NONFINITE", "OK", "STOPPED", "bordered_newton", "determinant",
     "evaluate_one",
-    "field", "linearize", "linearize_one", "measures_diagonal", "measures_one", "newton",
+    "finite", "linearize", "linearize_one", "measures_diagonal", "measures_one", "newton",
     "null_space_one", "platform", "platform_one", "point", "profile", "profiles", "rate",
     "rates", "residual", "rk4", "solve", "sigma_min", "sigma_min_diagonal", "smoothstep5",
 ]  # fmt: skip

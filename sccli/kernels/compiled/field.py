@@ -128,21 +128,23 @@ def profile(p, t):
 
 
 @njit(cache=True, inline="always")
-def field(chains, u, gain, prof, normalize, t, q, eta, js, d, work, out):
-    """The SC field ``f(t, q)`` into ``out``; a code (:data:`DOMAIN` on a non-finite ``q``).
-    ``eta, js, d``: scratch, shape ``(n,)``; ``work``: scratch of :func:`rate`."""
-    finite = True
+def finite(q) -> bool:
+    """All of ``q`` is finite: ``0 * x`` is ``+-0`` for a finite ``x``, NaN for an inf or NaN,
+    so one test of the sum answers for all (no branch per element)."""
+    zero = 0.0
     for j in range(len(q)):
-        finite = finite and math.isfinite(q[j])
-    if not finite:
-        return DOMAIN
-    point(chains, u, q, eta, js, d)
-    return rate(eta, js, d, gain, profile(prof, t), normalize, work, out)
+        zero += 0.0 * q[j]
+    return zero == 0.0
 
 
 @njit(cache=True)
 def rk4(chains, u, gain, prof, normalize, lo, hi, h, k0, buf):
     """RK4 steps ``k0 .. k0 + len(buf) - 2`` from the state ``buf[0]``, writing ``buf[j + 1]``.
+
+    Each stage evaluates the SC field ``f(t, y)``: :data:`DOMAIN` on a non-finite ``y``, else
+    :func:`point` and :func:`rate` with ``b = profile(t)``. The four stages are written out
+    here, not through a helper that calls ``point`` and ``rate``: numba's inlining of such a
+    helper (three levels deep) made the loop about twice as slow, the same bits.
 
     Returns ``(j, code)``: the steps taken and why the run ended (:data:`OK` when all were
     taken; :data:`STOPPED`: ``s`` outside ``[lo, hi]`` at the start of step ``k0 + j``).
@@ -157,24 +159,36 @@ def rk4(chains, u, gain, prof, normalize, lo, hi, h, k0, buf):
     for j in range(buf.shape[0] - 1):
         q = buf[j]
         t = (k0 + j) * h
-        code = field(chains, u, gain, prof, normalize, t, q, eta, js, d, work, s1)
+        code = OK if finite(q) else DOMAIN
+        if code == OK:
+            point(chains, u, q, eta, js, d)
+            code = rate(eta, js, d, gain, profile(prof, t), normalize, work, s1)
         if code != OK:
             return j, code
         if not lo <= q[0] <= hi:
             return j, STOPPED
         for i in range(n1):
             y[i] = q[i] + h2 * s1[i]
-        code = field(chains, u, gain, prof, normalize, t + h2, y, eta, js, d, work, s2)
+        code = OK if finite(y) else DOMAIN
+        if code == OK:
+            point(chains, u, y, eta, js, d)
+            code = rate(eta, js, d, gain, profile(prof, t + h2), normalize, work, s2)
         if code != OK:
             return j, code
         for i in range(n1):
             y[i] = q[i] + h2 * s2[i]
-        code = field(chains, u, gain, prof, normalize, t + h2, y, eta, js, d, work, s3)
+        code = OK if finite(y) else DOMAIN
+        if code == OK:
+            point(chains, u, y, eta, js, d)
+            code = rate(eta, js, d, gain, profile(prof, t + h2), normalize, work, s3)
         if code != OK:
             return j, code
         for i in range(n1):
             y[i] = q[i] + h * s3[i]
-        code = field(chains, u, gain, prof, normalize, t + h, y, eta, js, d, work, s4)
+        code = OK if finite(y) else DOMAIN
+        if code == OK:
+            point(chains, u, y, eta, js, d)
+            code = rate(eta, js, d, gain, profile(prof, t + h), normalize, work, s4)
         if code != OK:
             return j, code
         total = 0.0
