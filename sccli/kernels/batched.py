@@ -43,6 +43,33 @@ def linearize(mechanism, path, q):
     return linearization(m, mechanism, path, q)
 
 
+def evaluate(mechanism, path, q):
+    """:func:`sccli.core.sc.linearize` of the samples ``q (N, n+1)`` with their ``nu`` and
+    :func:`sccli.core.sc.measures` computed in the same compiled pass (the Linearization's
+    ``known_nu`` and ``known_measures``), or None (as :func:`linearize`)."""
+    q = np.asarray(q, dtype=float)
+    if not loaded() or q.ndim != 2:
+        return None
+    m = _model(mechanism, path)
+    if m is None:
+        return None
+    from sccli.kernels.compiled.samples import evaluate as compiled_evaluate
+
+    count, n, dof = len(q), m.n, len(m.tangent)
+    eta, js, d = np.empty((count, n)), np.empty((count, n)), np.empty((count, n))
+    d_pose, nu = np.empty((count, n, dof)), np.empty((count, n + 1))
+    theta, s_chain, scalars = np.empty((count, n)), np.empty((count, n)), np.empty((4, count))
+    compiled_evaluate(
+        m.chains, m.u, np.ascontiguousarray(q), m.tangent, m.weights, m.scale, eta, js, d,
+        d_pose, nu, theta, s_chain, scalars,
+    )  # fmt: skip
+    known = sc.Measures(theta, None, s_chain, *scalars)
+    tangent = np.broadcast_to(m.tangent, (count, dof))
+    return sc.Linearization(
+        q, eta, js, d, d_pose, tangent, True, m.weights, m.scale, nu, known
+    )  # fmt: skip
+
+
 def loaded() -> bool:
     return policy.loaded() and policy.choice() != "numpy"
 

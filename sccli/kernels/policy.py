@@ -21,7 +21,7 @@ LOAD_COST = 0.9
 #: machine (load average 5), about 15 s quiet; later processes load the cache.
 COMPILE_COST = 15.0
 #: The modules of :mod:`sccli.kernels.compiled` whose functions numba caches.
-COMPILED_MODULES = ("field", "correct", "linalg", "linear", "measure")
+COMPILED_MODULES = ("field", "correct", "linalg", "linear", "measure", "samples")
 #: Once numba is loaded in the process, work above this (s) runs compiled (call overhead).
 LOADED_COST = 1e-3
 

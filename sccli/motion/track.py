@@ -24,7 +24,7 @@ import numpy as np
 
 from sccli.core import sc
 from sccli.core.text import vector
-from sccli.kernels.batched import profile_values
+from sccli.kernels.batched import evaluate, profile_values
 from sccli.kernels.integrate import compiled_rk4, compiled_rk4_chunks
 from sccli.motion.controller import sc_rate
 from sccli.motion.fused import closed_loop
@@ -126,7 +126,7 @@ def track_stream(
         if tail is not None:  # the last two samples of the previous chunk, then this one's
             t, q = np.concatenate([tail.t, t]), np.concatenate([tail.q, q])
         old = 0 if tail is None else len(tail.t)
-        lin = sc.linearize(mechanism, path, q)
+        lin = _evaluate(mechanism, path, q)
         m = sc.measures(lin)
         low = np.flatnonzero(m.nu[old:] < tol)
         if len(low):  # reached a Type B point: the trajectory ends there
@@ -293,11 +293,21 @@ def _record_rate(lin, b, gain, normalize) -> np.ndarray:
         return out
 
 
+def _evaluate(mechanism, path, q) -> sc.Linearization:
+    """The samples' linearization, with their ``nu`` and measures when the compiled kernels
+    evaluate them in one pass (:func:`sccli.kernels.batched.evaluate`)."""
+    lin = evaluate(mechanism, path, q)
+    return sc.linearize(mechanism, path, q) if lin is None else lin
+
+
 def _take(lin: sc.Linearization, k) -> sc.Linearization:
-    """The linearization at sample(s) ``k`` (an index or a slice)."""
+    """The linearization at sample(s) ``k`` (an index or a slice), with its known ``nu`` and
+    measures, if any."""
+    known_nu = None if lin.known_nu is None else lin.known_nu[k]
+    known = None if lin.known_measures is None else _cut(lin.known_measures, k)
     return sc.Linearization(
         lin.q[k], lin.eta[k], lin.j_s[k], lin.d_theta[k], lin.d_pose[k], lin.tangent[k],
-        lin.diagonal, lin.twist_weights, lin.actuator_scale,
+        lin.diagonal, lin.twist_weights, lin.actuator_scale, known_nu, known,
     )  # fmt: skip
 
 

@@ -4,7 +4,8 @@
 * :mod:`~sccli.kernels.compiled.correct` - the Newton correctors of ``classify``'s tracer;
 * :mod:`~sccli.kernels.compiled.linear` - the linearization of :func:`sccli.core.sc.linearize`;
 * :mod:`~sccli.kernels.compiled.measure` - the measures of :func:`sccli.core.sc.measures`;
-* :mod:`~sccli.kernels.compiled.linalg` - Gaussian elimination (solve, determinant).
+* :mod:`~sccli.kernels.compiled.linalg` - Gaussian elimination (solve, determinant);
+* :mod:`~sccli.kernels.compiled.samples` - a run's samples evaluated in one pass.
 
 Importing this package imports numba and compiles nothing; the functions compile on first
 call (``cache=True``: once per machine, then loaded from ``__pycache__``).

@@ -57,8 +57,13 @@ def solve(a, b):
 @njit(cache=True)
 def determinant(a):
     """``det a``: the product of the pivots, its sign flipped by each row swap."""
-    a = a.copy()
-    none = np.empty(0)
+    return determinant_in_place(a.copy(), np.empty(0))
+
+
+@njit(cache=True)
+def determinant_in_place(a, none):
+    """:func:`determinant` of ``a``, which it destroys; ``none``: an empty array (the absent
+    right side). No allocation: for a loop with scratch."""
     det = 1.0
     for c in range(a.shape[0]):
         sign = _eliminate(a, none, c)

@@ -18,17 +18,16 @@ def linearize_one(chains, u, q, eta, js, d, d_pose):
     point platform, ``(r_i, (R a_i) x r_i)`` on a pose platform (planar: the z component
     of the cross product; :mod:`sccli.mechanisms.platforms`)."""
     dof = d_pose.shape[1]
-    for i in range(chains.shape[0]):
-        c = chains[i]
+    for i in range(chains.shape[0]):  # no row view: a view per chain costs more than the rest
         rx, ry, rz, eta[i], js[i], d[i] = chain(chains, u, q[0], q[1 + i], i)
-        if c[POSE] == 0.0:
+        if chains[i, POSE] == 0.0:
             d_pose[i, 0] = rx
             if dof > 1:
                 d_pose[i, 1] = ry
             if dof > 2:
                 d_pose[i, 2] = rz
             continue
-        lx, ly, lz = c[15], c[16], c[17]
+        lx, ly, lz = chains[i, 15], chains[i, 16], chains[i, 17]
         if dof == 3:  # planar pose: (rx, ry, lever x r)
             d_pose[i, 0], d_pose[i, 1] = rx, ry
             d_pose[i, 2] = lx * ry - ly * rx

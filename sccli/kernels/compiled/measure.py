@@ -8,7 +8,7 @@ import math
 import numpy as np
 from numba import njit
 
-from sccli.kernels.compiled.linalg import determinant
+from sccli.kernels.compiled.linalg import determinant_in_place
 
 
 @njit(cache=True)
@@ -18,14 +18,14 @@ def measures_diagonal(d_pose, tangent, j_s, d_theta, w, scale, theta, s_chain, s
     n = d_pose.shape[1]
     col_a, col_b = np.empty(n), np.empty(n)
     for k in range(d_pose.shape[0]):
-        s[k], nu[k] = _measures_at(
+        s[k], nu[k] = measures_at(
             d_pose[k], tangent[k], j_s[k], d_theta[k], w, scale, theta[k], s_chain[k], col_a,
             col_b,
         )  # fmt: skip
 
 
 @njit(cache=True)
-def _measures_at(d_pose, tangent, j_s, d_theta, w, scale, theta, s_chain, col_a, col_b):
+def measures_at(d_pose, tangent, j_s, d_theta, w, scale, theta, s_chain, col_a, col_b):
     """:func:`measures_diagonal` at one point: ``theta, s_chain (n,)`` in place, returns the
     ``s`` and ``nu`` measures (``col_a, col_b``: scratch, shape ``(n,)``)."""
     n, dof = d_pose.shape
@@ -57,7 +57,7 @@ def measures_one(d_pose, tangent, j_s, d_theta, w, scale, out):
     platform measures included, in one call: ``out (2n + 4,)`` = ``theta (n), s_chain (n),
     s, nu, p, p_det``."""
     n = d_pose.shape[0]
-    out[2 * n], out[2 * n + 1] = _measures_at(
+    out[2 * n], out[2 * n + 1] = measures_at(
         d_pose, tangent, j_s, d_theta, w, scale, out[:n], out[n : 2 * n], np.empty(n),
         np.empty(n),
     )  # fmt: skip
@@ -68,8 +68,13 @@ def measures_one(d_pose, tangent, j_s, d_theta, w, scale, out):
 def null_space_one(j_s, d, out):
     """:func:`sccli.core.sc.null_space_diagonal` at one point into ``out (n + 1,)``:
     ``nu_0 = prod d_i``, ``nu_i = -j_s,i prod_{j != i} d_j`` (prefix and suffix products)."""
+    null_space_into(j_s, d, np.empty(len(d)), out)
+
+
+@njit(cache=True)
+def null_space_into(j_s, d, before, out):
+    """:func:`null_space_one` with the prefix products' scratch ``before (n,)``."""
     n = len(d)
-    before = np.empty(n)
     acc = 1.0
     for i in range(n):
         before[i] = acc
@@ -216,8 +221,9 @@ def platform(dp_hat, p, p_det):
     """The platform measures of :func:`sccli.core.platform.platform_measures` at ``N`` points from
     ``dp_hat (N, n, dof)``: ``p`` the smallest singular value, ``p_det`` the determinant when
     square; NaN where an entry is not finite (and ``p_det`` NaN unless ``n = dof``)."""
+    b, lu, none = platform_scratch(dp_hat.shape[1], dp_hat.shape[2])
     for k in range(dp_hat.shape[0]):
-        p[k], p_det[k] = _platform_of(dp_hat[k])
+        p[k], p_det[k] = _platform_of(dp_hat[k], b, lu, none)
 
 
 @njit(cache=True)
@@ -226,7 +232,24 @@ def platform_one(d_pose, w):
     ``D_p phi (n, dof)`` and the twist weights (the row-normalised, weighted matrix of
     :func:`sccli.core.platform.platform_matrix` is formed here)."""
     n, dof = d_pose.shape
-    dp_hat = np.empty((n, dof))
+    b, lu, none = platform_scratch(n, dof)
+    return platform_into(d_pose, w, np.empty((n, dof)), b, lu, none)
+
+
+@njit(cache=True)
+def platform_scratch(n, dof):
+    """The scratch of :func:`platform_into` for ``D_p phi (n, dof)``: ``(max, min)`` for the
+    SVD, ``(n, n)`` for the determinant (empty unless square) and an empty array."""
+    square = n if n == dof else 0
+    return np.empty((max(n, dof), min(n, dof))), np.empty((square, square)), np.empty(0)
+
+
+@njit(cache=True)
+def platform_into(d_pose, w, dp_hat, b, lu, none):
+    """:func:`platform_one` with scratch: ``dp_hat (n, dof)`` receives the row-normalised,
+    weighted matrix (as :func:`sccli.core.platform.platform_matrix` forms it); ``b, lu, none``:
+    :func:`platform_scratch`."""
+    n, dof = d_pose.shape
     for i in range(n):
         row = 0.0
         for j in range(dof):
@@ -235,14 +258,30 @@ def platform_one(d_pose, w):
         row = max(math.sqrt(row), 1e-300)
         for j in range(dof):
             dp_hat[i, j] /= row
-    return _platform_of(dp_hat)
+    return _platform_of(dp_hat, b, lu, none)
 
 
 @njit(cache=True)
-def _platform_of(a):
-    """``(p, p_det)`` of one row-normalised ``D_p phi`` ``a (n, dof)`` (see :func:`platform`)."""
+def _platform_of(a, b, lu, none):
+    """``(p, p_det)`` of one row-normalised ``D_p phi`` ``a (n, dof)`` (see :func:`platform`);
+    ``b, lu, none``: :func:`platform_scratch` (``a`` is copied into them)."""
     n, dof = a.shape
-    if not np.isfinite(a).all():
+    zero = 0.0
+    for i in range(n):
+        for j in range(dof):
+            zero += 0.0 * a[i, j]  # NaN if any entry is not finite
+    if zero != 0.0:
         return np.nan, np.nan
-    p = sigma_min(a.copy() if n >= dof else a.T.copy())
-    return p, (determinant(a) if n == dof else np.nan)
+    for i in range(n):
+        for j in range(dof):
+            if n >= dof:
+                b[i, j] = a[i, j]
+            else:
+                b[j, i] = a[i, j]
+    p = sigma_min(b)
+    if n != dof:
+        return p, np.nan
+    for i in range(n):
+        for j in range(n):
+            lu[i, j] = a[i, j]
+    return p, determinant_in_place(lu, none)

@@ -1,0 +1,91 @@
+"""A run's samples evaluated in one compiled pass (:func:`sccli.kernels.batched.evaluate`) give
+the numbers of numpy's :func:`sccli.core.sc.linearize`, ``nu`` and :func:`sccli.core.sc.measures`
+(to 1e-12), and the bits of the separate compiled batch calls they replace; a ``track`` run is
+the same with and without the pass."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from sccli.core import sc
+
+pytest.importorskip("numba")
+from test_kernels import AGREE, TRANSLATING, numpy_only, scenario  # noqa: E402
+
+from sccli.kernels import batched  # noqa: E402
+from sccli.motion import track as track_module  # noqa: E402
+
+MEASURES = ("theta", "s_chain", "s", "nu", "p", "p_det")
+
+
+def _points(s, count, seed):
+    """``count`` points around the start, one with an infinite and one with a NaN angle."""
+    rng = np.random.default_rng(seed)
+    q = np.tile(np.asarray(s.q0, dtype=float), (count, 1))
+    q[:, 0] += np.linspace(-0.05, 0.05, count)
+    q[:, 1:] += rng.uniform(-0.4, 0.4, (count, s.mechanism.n))
+    q[3, 1] = np.inf
+    q[5, -1] = np.nan
+    return q
+
+
+@pytest.mark.parametrize("name", sorted(TRANSLATING))
+def test_one_pass_equals_numpy_and_the_separate_compiled_calls(name, monkeypatch):
+    s = scenario(name)
+    q = _points(s, 300, 13)
+    with numpy_only():
+        ref = sc.linearize(s.mechanism, s.path, q)
+        monkeypatch.setattr(batched, "loaded", lambda: False)
+        ref_m, ref_nu = sc.measures(ref), ref.nu()
+    monkeypatch.setattr(batched, "loaded", lambda: True)
+    got = batched.evaluate(s.mechanism, s.path, q)
+    assert got is not None and got.known_nu is not None and got.known_measures is not None
+    separate = batched.linearize(s.mechanism, s.path, q)
+    separate_m = batched.measures(separate)
+    finite = np.isfinite(q).all(axis=1)
+    for field in ("eta", "j_s", "d_theta", "d_pose", "tangent"):
+        np.testing.assert_array_equal(getattr(got, field), getattr(separate, field))
+        np.testing.assert_allclose(
+            getattr(got, field)[finite], getattr(ref, field)[finite], rtol=0, atol=AGREE
+        )
+    np.testing.assert_allclose(got.nu()[finite], ref_nu[finite], rtol=0, atol=AGREE)
+    np.testing.assert_array_equal(got.nu(), sc.null_space_diagonal(got.j_s, got.d_theta))
+    for field in MEASURES:  # NaN where numpy's is NaN (the non-finite points), nowhere else
+        value = getattr(got.known_measures, field)
+        np.testing.assert_array_equal(value, getattr(separate_m, field))
+        np.testing.assert_allclose(value, getattr(ref_m, field), rtol=0, atol=AGREE)
+    assert sc.measures(got) is got.known_measures
+
+
+def test_one_pass_is_left_to_numpy_where_the_kernels_do_not_reach(monkeypatch):
+    """Not loaded, one point, or a mechanism/path the models do not cover: None."""
+    s = scenario("five_bar_paper")
+    q = _points(s, 10, 1)
+    monkeypatch.setattr(batched, "loaded", lambda: False)
+    assert batched.evaluate(s.mechanism, s.path, q) is None
+    monkeypatch.setattr(batched, "loaded", lambda: True)
+    assert batched.evaluate(s.mechanism, s.path, q[0]) is None
+    from sccli.spec import load_scenario
+
+    curved = load_scenario("rrr3_spline")
+    lead = np.tile(curved.q0, (4, 1))
+    assert batched.evaluate(curved.mechanism, curved.path, lead) is None
+
+
+@pytest.mark.parametrize("name", ["five_bar_paper", "hexa_paper", "delta_line"])
+def test_a_run_is_the_same_with_and_without_the_pass(name, monkeypatch):
+    monkeypatch.setenv("SCCLI_KERNELS", "numba")
+    s = scenario(name)
+    settings = s.track_settings
+
+    def run():
+        return track_module.track(s.mechanism, s.path, s.q0, settings, *s.tolerances)
+
+    fused = run()
+    monkeypatch.setattr(track_module, "evaluate", lambda *args: None)
+    apart = run()
+    for field in ("t", "q", "qdot", "eta", "nu", "b"):
+        np.testing.assert_array_equal(getattr(fused, field), getattr(apart, field))
+    assert fused.status == apart.status and fused.message == apart.message
+    assert [e.to_dict() for e in fused.events] == [e.to_dict() for e in apart.events]
