@@ -21,7 +21,7 @@ from sccli.kernels.model import ARM, HALF_ROD2, PRISMATIC
 OK, DIVISION, DOMAIN, NONFINITE, STOPPED = 0, 1, 2, 3, 4
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def chain(chains, u, s, th, i):
     """Chain ``i`` at path parameter ``s`` and actuator coordinate ``th``: its rod vector
     ``r = (rx, ry, rz)``, ``eta_i``, ``j_s,i`` and ``d_ii`` (the formulas of
@@ -46,7 +46,7 @@ def chain(chains, u, s, th, i):
     return rx, ry, rz, eta, rx * u[0] + ry * u[1] + rz * u[2], d
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def point(chains, u, q, eta, js, d):
     """``eta``, ``j_s`` and the diagonal of ``D_theta phi`` at ``q = (s, theta)`` (in place;
     the RK4 loop's innermost call)."""
@@ -54,7 +54,7 @@ def point(chains, u, q, eta, js, d):
         _, _, _, eta[i], js[i], d[i] = chain(chains, u, q[0], q[1 + i], i)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def rate(eta, js, d, gain, b, normalize, work, out):
     """Eq. 19 for diagonal ``J_theta``: ``qdot`` into ``out`` (``min_norm_diagonal``).
 
@@ -103,7 +103,7 @@ def rate(eta, js, d, gain, b, normalize, work, out):
     return OK
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def smoothstep5(x):
     if x <= 0.0:
         return 0.0
@@ -112,7 +112,7 @@ def smoothstep5(x):
     return x * x * x * (10.0 + x * (-15.0 + 6.0 * x))
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def profile(p, t):
     """``b(t)`` of a packed profile ``p = (kind, sign * value, up, down, duration)``:
     kind 0 constant, 1 quintic (:mod:`sccli.motion.profiles`)."""
@@ -127,7 +127,7 @@ def profile(p, t):
     return p[1] * r
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def finite(q) -> bool:
     """All of ``q`` is finite: ``0 * x`` is ``+-0`` for a finite ``x``, NaN for an inf or NaN,
     so one test of the sum answers for all (no branch per element)."""
@@ -137,7 +137,7 @@ def finite(q) -> bool:
     return zero == 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def rk4(chains, u, gain, prof, normalize, lo, hi, h, k0, buf):
     """RK4 steps ``k0 .. k0 + len(buf) - 2`` from the state ``buf[0]``, writing ``buf[j + 1]``.
 
@@ -155,9 +155,10 @@ def rk4(chains, u, gain, prof, normalize, lo, hi, h, k0, buf):
     eta, js, d = np.zeros(n), np.zeros(n), np.zeros(n)
     work = np.zeros((5, n1))
     s1, s2, s3, s4 = np.zeros(n1), np.zeros(n1), np.zeros(n1), np.zeros(n1)
-    y = np.zeros(n1)
+    q, y = np.zeros(n1), np.zeros(n1)
     for j in range(buf.shape[0] - 1):
-        q = buf[j]
+        for i in range(n1):  # a copy, not the view buf[j]: a view per step costs more
+            q[i] = buf[j, i]
         t = (k0 + j) * h
         code = OK if finite(q) else DOMAIN
         if code == OK:
@@ -200,7 +201,7 @@ def rk4(chains, u, gain, prof, normalize, lo, hi, h, k0, buf):
     return buf.shape[0] - 1, OK
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def rates(eta, j_s, d_theta, gain, b, normalize, out):
     """Eq. 19 at ``N`` points (:func:`rate` on each); NaN where ``nu = 0`` exactly."""
     count, n = eta.shape
@@ -210,7 +211,7 @@ def rates(eta, j_s, d_theta, gain, b, normalize, out):
             out[k, :] = np.nan
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def profiles(p, t, out):
     """``b(t)`` of a packed profile at every ``t`` (:func:`profile`)."""
     for k in range(len(t)):

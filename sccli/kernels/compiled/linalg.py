@@ -7,13 +7,15 @@ import numpy as np
 from numba import njit
 
 
-@njit(cache=True, inline="always")
-def _eliminate(a, x, c):
-    """Step ``c`` of the elimination on ``a`` (and the right side ``x`` when it is not empty),
-    in place: the largest ``|a[r, c]|`` of rows ``r >= c`` is swapped to row ``c`` and the
-    entries below it are eliminated. Returns ``-1.0`` after a swap, ``1.0`` without, ``0.0``
-    when the column has no pivot (``a`` is exactly singular)."""
-    m = a.shape[0]
+@njit(cache=True, error_model="numpy", inline="always")
+def _eliminate(a, c):
+    """Step ``c`` of the elimination on the rows of ``a (m, m + r)`` (the matrix and ``r``
+    right sides after it), in place: the largest ``|a[i, c]|`` of rows ``i >= c`` is swapped
+    to row ``c`` and the entries below it are eliminated. Returns ``-1.0`` after a swap,
+    ``1.0`` without, ``0.0`` when the column has no pivot (the matrix is exactly singular).
+    The right sides are columns of ``a``, not a separate array: a test per element for an
+    absent one made the 2 x 2 determinant three times as slow."""
+    m, width = a.shape
     p = c
     for r in range(c + 1, m):
         if abs(a[r, c]) > abs(a[p, c]):
@@ -22,51 +24,48 @@ def _eliminate(a, x, c):
         return 0.0
     sign = 1.0
     if p != c:
-        for k in range(m):
+        for k in range(width):
             a[c, k], a[p, k] = a[p, k], a[c, k]
-        if len(x):
-            x[c], x[p] = x[p], x[c]
         sign = -1.0
     for r in range(c + 1, m):
         f = a[r, c] / a[c, c]
-        for k in range(c, m):
+        for k in range(c, width):
             a[r, k] -= f * a[c, k]
-        if len(x):
-            x[r] -= f * x[c]
     return sign
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def solve(a, b):
     """``a^-1 b`` (as LAPACK ``gesv``); returns ``(x, ok)``, ``ok`` False for an exactly
     singular ``a``."""
     m = a.shape[0]
-    a = a.copy()
-    x = b.copy()
+    aug = np.empty((m, m + 1))
+    aug[:, :m] = a
+    aug[:, m] = b
     for c in range(m):
-        if _eliminate(a, x, c) == 0.0:
-            return x, False
+        if _eliminate(aug, c) == 0.0:
+            return aug[:, m].copy(), False
+    x = aug[:, m].copy()
     for c in range(m - 1, -1, -1):
         acc = x[c]
         for k in range(c + 1, m):
-            acc -= a[c, k] * x[k]
-        x[c] = acc / a[c, c]
+            acc -= aug[c, k] * x[k]
+        x[c] = acc / aug[c, c]
     return x, True
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def determinant(a):
     """``det a``: the product of the pivots, its sign flipped by each row swap."""
-    return determinant_in_place(a.copy(), np.empty(0))
+    return determinant_in_place(a.copy())
 
 
-@njit(cache=True)
-def determinant_in_place(a, none):
-    """:func:`determinant` of ``a``, which it destroys; ``none``: an empty array (the absent
-    right side). No allocation: for a loop with scratch."""
+@njit(cache=True, error_model="numpy")
+def determinant_in_place(a):
+    """:func:`determinant` of ``a``, which it destroys (no copy: for a loop with scratch)."""
     det = 1.0
     for c in range(a.shape[0]):
-        sign = _eliminate(a, none, c)
+        sign = _eliminate(a, c)
         if sign == 0.0:
             return 0.0
         det = det * sign * a[c, c]

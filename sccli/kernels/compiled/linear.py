@@ -10,7 +10,7 @@ from sccli.kernels.compiled.measure import measures_one, null_space_one
 from sccli.kernels.model import POSE
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def linearize_one(chains, u, q, eta, js, d, d_pose):
     """``eta, js, d (n,)`` at ``q (n+1,)`` as :func:`~sccli.kernels.compiled.field.point`
     (:func:`~sccli.kernels.compiled.field.chain`), and the rows of ``D_p phi`` on the twist
@@ -38,14 +38,14 @@ def linearize_one(chains, u, q, eta, js, d, d_pose):
             d_pose[i, 5] = lx * ry - ly * rx
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def linearize(chains, u, q, eta, js, d, d_pose):
     """:func:`linearize_one` at ``N`` points ``q (N, n+1)``."""
     for k in range(q.shape[0]):
         linearize_one(chains, u, q[k], eta[k], js[k], d[k], d_pose[k])
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def evaluate_one(chains, u, q, tangent, w, scale, buf):
     """Everything the location loops ask of one point, in one call, into ``buf`` (one array:
     numba checks each argument of a call) as ``eta, j_s, d (n each), nu (n + 1)``, the

@@ -11,7 +11,7 @@ from numba import njit
 from sccli.kernels.compiled.linalg import determinant_in_place
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def measures_diagonal(d_pose, tangent, j_s, d_theta, w, scale, theta, s_chain, s, nu):
     """The scale-free measures of :func:`sccli.core.sc.measures` for diagonal ``J_theta`` at
     ``N`` points, into ``theta, s_chain (N, n)`` and ``s, nu (N,)``."""
@@ -24,7 +24,7 @@ def measures_diagonal(d_pose, tangent, j_s, d_theta, w, scale, theta, s_chain, s
         )  # fmt: skip
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def measures_at(d_pose, tangent, j_s, d_theta, w, scale, theta, s_chain, col_a, col_b):
     """:func:`measures_diagonal` at one point: ``theta, s_chain (n,)`` in place, returns the
     ``s`` and ``nu`` measures (``col_a, col_b``: scratch, shape ``(n,)``)."""
@@ -51,7 +51,7 @@ def measures_at(d_pose, tangent, j_s, d_theta, w, scale, theta, s_chain, col_a, 
     return top, sigma_min_diagonal(col_a, col_b)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def measures_one(d_pose, tangent, j_s, d_theta, w, scale, out):
     """Every measure of :func:`sccli.core.sc.measures` at one point (diagonal ``J_theta``),
     platform measures included, in one call: ``out (2n + 4,)`` = ``theta (n), s_chain (n),
@@ -64,14 +64,14 @@ def measures_one(d_pose, tangent, j_s, d_theta, w, scale, out):
     out[2 * n + 2], out[2 * n + 3] = platform_one(d_pose, w)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def null_space_one(j_s, d, out):
     """:func:`sccli.core.sc.null_space_diagonal` at one point into ``out (n + 1,)``:
     ``nu_0 = prod d_i``, ``nu_i = -j_s,i prod_{j != i} d_j`` (prefix and suffix products)."""
     null_space_into(j_s, d, np.empty(len(d)), out)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def null_space_into(j_s, d, before, out):
     """:func:`null_space_one` with the prefix products' scratch ``before (n,)``."""
     n = len(d)
@@ -88,7 +88,7 @@ def null_space_into(j_s, d, before, out):
         after *= d[i]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def sigma_min_diagonal(a, b):
     """Smallest singular value of ``M = [b | diag(a)]`` (``n x (n+1)``): the square root of
     the smallest eigenvalue of ``M M^T = diag(a^2) + b b^T``.
@@ -159,7 +159,7 @@ def sigma_min_diagonal(a, b):
     return math.sqrt(d1 + mu)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _sigma_min_2(a1, a2, b1, b2):
     """:func:`sigma_min_diagonal` for ``n = 2`` in closed form, with high relative accuracy:
     ``lambda_min = det / lambda_max`` of ``M M^T``, where ``det`` is the sum of the squared
@@ -179,7 +179,7 @@ def _sigma_min_2(a1, a2, b1, b2):
     return math.ldexp(math.sqrt(det / top), e)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def sigma_min(b):
     """Smallest singular value of the ``(m, k)`` matrix ``b`` (``m >= k``; destroyed), by
     one-sided Jacobi: columns are rotated until orthogonal, their norms are then the singular
@@ -216,38 +216,38 @@ def sigma_min(b):
     return low
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def platform(dp_hat, p, p_det):
     """The platform measures of :func:`sccli.core.platform.platform_measures` at ``N`` points from
     ``dp_hat (N, n, dof)``: ``p`` the smallest singular value, ``p_det`` the determinant when
     square; NaN where an entry is not finite (and ``p_det`` NaN unless ``n = dof``)."""
-    b, lu, none = platform_scratch(dp_hat.shape[1], dp_hat.shape[2])
+    b, lu = platform_scratch(dp_hat.shape[1], dp_hat.shape[2])
     for k in range(dp_hat.shape[0]):
-        p[k], p_det[k] = _platform_of(dp_hat[k], b, lu, none)
+        p[k], p_det[k] = _platform_of(dp_hat[k], b, lu)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def platform_one(d_pose, w):
     """``(p, p_det)`` of :func:`sccli.core.platform.platform_measures` at one point from the raw
     ``D_p phi (n, dof)`` and the twist weights (the row-normalised, weighted matrix of
     :func:`sccli.core.platform.platform_matrix` is formed here)."""
     n, dof = d_pose.shape
-    b, lu, none = platform_scratch(n, dof)
-    return platform_into(d_pose, w, np.empty((n, dof)), b, lu, none)
+    b, lu = platform_scratch(n, dof)
+    return platform_into(d_pose, w, np.empty((n, dof)), b, lu)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def platform_scratch(n, dof):
     """The scratch of :func:`platform_into` for ``D_p phi (n, dof)``: ``(max, min)`` for the
-    SVD, ``(n, n)`` for the determinant (empty unless square) and an empty array."""
+    SVD, ``(n, n)`` for the determinant (empty unless square)."""
     square = n if n == dof else 0
-    return np.empty((max(n, dof), min(n, dof))), np.empty((square, square)), np.empty(0)
+    return np.empty((max(n, dof), min(n, dof))), np.empty((square, square))
 
 
-@njit(cache=True)
-def platform_into(d_pose, w, dp_hat, b, lu, none):
+@njit(cache=True, error_model="numpy")
+def platform_into(d_pose, w, dp_hat, b, lu):
     """:func:`platform_one` with scratch: ``dp_hat (n, dof)`` receives the row-normalised,
-    weighted matrix (as :func:`sccli.core.platform.platform_matrix` forms it); ``b, lu, none``:
+    weighted matrix (as :func:`sccli.core.platform.platform_matrix` forms it); ``b, lu``:
     :func:`platform_scratch`."""
     n, dof = d_pose.shape
     for i in range(n):
@@ -258,13 +258,13 @@ def platform_into(d_pose, w, dp_hat, b, lu, none):
         row = max(math.sqrt(row), 1e-300)
         for j in range(dof):
             dp_hat[i, j] /= row
-    return _platform_of(dp_hat, b, lu, none)
+    return _platform_of(dp_hat, b, lu)
 
 
-@njit(cache=True)
-def _platform_of(a, b, lu, none):
+@njit(cache=True, error_model="numpy")
+def _platform_of(a, b, lu):
     """``(p, p_det)`` of one row-normalised ``D_p phi`` ``a (n, dof)`` (see :func:`platform`);
-    ``b, lu, none``: :func:`platform_scratch` (``a`` is copied into them)."""
+    ``b, lu``: :func:`platform_scratch` (``a`` is copied into them)."""
     n, dof = a.shape
     zero = 0.0
     for i in range(n):
@@ -284,4 +284,4 @@ def _platform_of(a, b, lu, none):
     for i in range(n):
         for j in range(n):
             lu[i, j] = a[i, j]
-    return p, determinant_in_place(lu, none)
+    return p, determinant_in_place(lu)

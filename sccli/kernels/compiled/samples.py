@@ -19,7 +19,7 @@ from sccli.kernels.compiled.measure import (
 )
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def evaluate(chains, u, q, tangent, w, scale, eta, js, d, d_pose, nu, theta, s_chain, scalars):
     """Everything of :func:`~sccli.kernels.compiled.linear.evaluate_one` at ``N`` samples.
 
@@ -46,7 +46,7 @@ def evaluate(chains, u, q, tangent, w, scale, eta, js, d, d_pose, nu, theta, s_c
     eta_k, js_k, d_k = np.empty(n), np.empty(n), np.empty(n)
     theta_k, s_chain_k = np.empty(n), np.empty(n)
     col_a, col_b, before, dp_hat = np.empty(n), np.empty(n), np.empty(n), np.empty((n, dof))
-    b, lu, none = platform_scratch(n, dof)
+    b, lu = platform_scratch(n, dof)
     for k in range(q.shape[0]):
         for i in range(n + 1):
             x[i] = q[k, i]
@@ -55,7 +55,7 @@ def evaluate(chains, u, q, tangent, w, scale, eta, js, d, d_pose, nu, theta, s_c
         scalars[0, k], scalars[1, k] = measures_at(
             d_pose_k, tangent, js_k, d_k, w, scale, theta_k, s_chain_k, col_a, col_b
         )
-        scalars[2, k], scalars[3, k] = platform_into(d_pose_k, w, dp_hat, b, lu, none)
+        scalars[2, k], scalars[3, k] = platform_into(d_pose_k, w, dp_hat, b, lu)
         for i in range(n):
             eta[k, i], js[k, i], d[k, i] = eta_k[i], js_k[i], d_k[i]
             theta[k, i], s_chain[k, i] = theta_k[i], s_chain_k[i]
