@@ -89,3 +89,34 @@ def test_a_run_is_the_same_with_and_without_the_pass(name, monkeypatch):
         np.testing.assert_array_equal(getattr(fused, field), getattr(apart, field))
     assert fused.status == apart.status and fused.message == apart.message
     assert [e.to_dict() for e in fused.events] == [e.to_dict() for e in apart.events]
+
+
+@pytest.mark.parametrize("columns", range(1, 10))
+def test_row_norms_are_numpys_bit_for_bit(columns):
+    """The column sums of ``row_norms`` give ``np.linalg.norm(x, axis=-1)`` exactly (numpy's
+    own order), also with NaN, inf, zeros and spread scales; one row and no rows too."""
+    from sccli.motion.samples import row_norms
+
+    rng = np.random.default_rng(columns)
+    x = rng.normal(size=(5000, columns)) * 10.0 ** rng.uniform(-150, 150, (5000, 1))
+    x[::7] *= 10.0 ** rng.uniform(-20, 20, (len(x[::7]), columns))
+    x[3, 0], x[4, -1], x[5] = np.nan, np.inf, 0.0
+    for rows in (x, x[:1], x[:0]):
+        np.testing.assert_array_equal(row_norms(rows), np.linalg.norm(rows, axis=-1))
+
+
+def test_wrapped_takes_each_periodic_column_modulo_its_period():
+    """Against the definition ``d - P round(d / P)`` for the periodic columns only."""
+    from sccli.motion.samples import wrapped
+
+    rng = np.random.default_rng(2)
+    dq = rng.uniform(-40, 40, (1000, 4))
+    periods = np.array([np.inf, 2 * np.pi, 3.0, np.inf])
+    got = wrapped(dq, periods)
+    np.testing.assert_array_equal(got[:, [0, 3]], dq[:, [0, 3]])
+    for j in (1, 2):
+        np.testing.assert_array_equal(
+            got[:, j], dq[:, j] - periods[j] * np.round(dq[:, j] / periods[j])
+        )
+    assert (np.abs(got[:, 1:3]) <= periods[1:3] / 2 + 1e-12).all()
+    assert wrapped(dq, None) is dq

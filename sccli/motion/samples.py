@@ -63,14 +63,33 @@ class Return:
 
 def wrapped(dq: np.ndarray, periods: np.ndarray | None) -> np.ndarray:
     """Differences ``dq`` (shape ``(..., n+1)``) with each periodic coordinate taken modulo
-    its period into ``[-P/2, P/2)``."""
+    its period into ``[-P/2, P/2)`` (column by column: no copies by a boolean index)."""
     if periods is None:
         return dq
     per = np.asarray(periods, dtype=float)
-    finite = np.isfinite(per)
     out = np.array(dq, dtype=float)
-    out[..., finite] -= per[finite] * np.round(out[..., finite] / per[finite])
+    for j in np.flatnonzero(np.isfinite(per)):
+        column = out[..., j]
+        column -= per[j] * np.round(column / per[j])
     return out
+
+
+#: Fewest columns for which :func:`row_norms` leaves the sum to numpy (which sums longer rows
+#: pairwise, in blocks of 8).
+PAIRWISE = 8
+
+
+def row_norms(x: np.ndarray) -> np.ndarray:
+    """``np.linalg.norm(x, axis=-1)`` of ``x (m, k)``, the same bits: for fewer than
+    :data:`PAIRWISE` columns numpy adds a row's squares in order, as the column sums here do
+    (without its per-row loop over a short axis: 5x faster for two columns)."""
+    if x.ndim != 2 or not 0 < x.shape[1] < PAIRWISE:
+        return np.linalg.norm(x, axis=-1)
+    squares = x * x
+    total = squares[:, 0].copy()
+    for j in range(1, x.shape[1]):
+        total += squares[:, j]
+    return np.sqrt(total)
 
 
 @dataclass
@@ -115,7 +134,7 @@ class RunStats:
         """Fold in the next samples (arrays as in :class:`Samples`)."""
         if not len(t):
             return
-        norm = np.linalg.norm(eta, axis=1)
+        norm = row_norms(eta)
         if self.samples == 0:
             self.t_first, self.q_first, self.initial_eta = float(t[0]), q[0].copy(), float(norm[0])
         self.samples += len(t)
@@ -132,7 +151,7 @@ class RunStats:
 
     def _returns(self, t: np.ndarray, q: np.ndarray) -> None:
         """Interior local minima of the distance to the start (after the transient)."""
-        dist = np.linalg.norm(wrapped(q - self.q_first, self.periods), axis=1)
+        dist = row_norms(wrapped(q - self.q_first, self.periods))
         t, dist = np.concatenate([self.tail[0], t]), np.concatenate([self.tail[1], dist])
         inner = np.flatnonzero((dist[1:-1] < dist[:-2]) & (dist[1:-1] <= dist[2:])) + 1
         if len(inner):

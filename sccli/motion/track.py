@@ -31,7 +31,7 @@ from sccli.motion.fused import closed_loop
 from sccli.motion.integrate import CHUNK, CHUNKED, INTEGRATORS, Integration, in_chunks, steps
 from sccli.motion.passages import finish, raw_passages
 from sccli.motion.result import StallPoint, TrackResult, TrackRun
-from sccli.motion.samples import Collect, Return, RunStats, Samples, wrapped
+from sccli.motion.samples import Collect, Return, RunStats, Samples, row_norms, wrapped
 
 __all__ = [
     "Return",
@@ -144,7 +144,7 @@ def track_stream(
         samples = Samples(t[new], q[new], qdot[new], lin.eta[new], nu[new], b)
         sink.write(samples)
         stats.update(samples.t, samples.q, samples.qdot, samples.eta)
-        nu_max = max(nu_max, float(np.linalg.norm(nu[new], axis=-1).max()))
+        nu_max = max(nu_max, float(row_norms(nu[new]).max()))
         found += raw_passages(mechanism, path, t, q, qdot, tol, near_tol, lin, m, max(old - 1, 0))
         tail, last = Samples(t[-2:], q[-2:], qdot[-2:], None, None, None), _take(lin, -1)
         if stall is not None:

@@ -203,12 +203,17 @@ def rk4(chains, u, gain, prof, normalize, lo, hi, h, k0, buf):
 
 @njit(cache=True, error_model="numpy")
 def rates(eta, j_s, d_theta, gain, b, normalize, out):
-    """Eq. 19 at ``N`` points (:func:`rate` on each); NaN where ``nu = 0`` exactly."""
+    """Eq. 19 at ``N`` points (:func:`rate` on each); NaN where ``nu = 0`` exactly. Each point
+    is copied into scratch (a view per point costs more than the arithmetic)."""
     count, n = eta.shape
     work = np.zeros((5, n + 1))
+    e, js, d, y = np.empty(n), np.empty(n), np.empty(n), np.empty(n + 1)
     for k in range(count):
-        if rate(eta[k], j_s[k], d_theta[k], gain, b[k], normalize, work, out[k]) != OK:
-            out[k, :] = np.nan
+        for i in range(n):
+            e[i], js[i], d[i] = eta[k, i], j_s[k, i], d_theta[k, i]
+        code = rate(e, js, d, gain, b[k], normalize, work, y)
+        for i in range(n + 1):
+            out[k, i] = y[i] if code == OK else np.nan
 
 
 @njit(cache=True, error_model="numpy")
