@@ -120,3 +120,59 @@ def test_wrapped_takes_each_periodic_column_modulo_its_period():
         )
     assert (np.abs(got[:, 1:3]) <= periods[1:3] / 2 + 1e-12).all()
     assert wrapped(dq, None) is dq
+
+
+def _with_singular_values(rng, m, k, sigma):
+    """An ``m x k`` matrix ``U diag(sigma) V^T`` with random orthogonal ``U, V``."""
+    u = np.linalg.qr(rng.normal(size=(m, m)))[0][:, :k]
+    v = np.linalg.qr(rng.normal(size=(k, k)))[0]
+    return (u * sigma) @ v.T
+
+
+@pytest.mark.parametrize("shape", [(2, 2), (3, 3), (6, 6), (5, 5), (6, 3), (7, 4), (3, 1)])
+def test_jacobi_smallest_singular_value_against_lapack_near_and_at_singular(shape):
+    """``sigma_min`` (one-sided Jacobi, round-robin sweeps) against LAPACK's SVD to a few
+    ``eps`` of the largest singular value: well conditioned, near singular (sigma_min down to
+    1e-16 of the largest), exactly singular (a repeated column), repeated singular values
+    (an orthogonal matrix) and widely spread scales (not below ~1e-154, where the squared
+    column norms underflow: the platform matrices it serves have unit rows)."""
+    from sccli.kernels.compiled.measure import sigma_min
+
+    m, k = shape
+    rng = np.random.default_rng(m * 10 + k)
+    eps = np.finfo(float).eps
+    cases = []
+    for low in (1.0, 0.3, 1e-3, 1e-8, 1e-12, 1e-16, 0.0):
+        for _ in range(20):
+            sigma = np.sort(rng.uniform(0.5, 2.0, k))[::-1] * 10.0 ** rng.uniform(-3, 3)
+            sigma[-1] = low * sigma[0]
+            cases.append(_with_singular_values(rng, m, k, sigma))
+    orthogonal = np.linalg.qr(rng.normal(size=(m, m)))[0][:, :k]
+    repeated = rng.normal(size=(m, k))
+    repeated[:, -1] = repeated[:, 0]
+    cases += [orthogonal, repeated, np.zeros((m, k)), rng.normal(size=(m, k)) * 1e-100]
+    for a in cases:
+        expect = np.linalg.svd(a, compute_uv=False)
+        got = sigma_min(a.copy())
+        assert abs(got - expect[-1]) <= 8 * eps * max(expect[0], 1e-300), (a, got, expect)
+
+
+def test_jacobi_smallest_singular_value_against_50_digits():
+    """Near-singular 6 x 6 matrices (sigma_min 1e-4 .. 1e-14 of the largest): against the
+    singular values computed in 50-digit arithmetic (mpmath), to a few eps absolutely, as
+    LAPACK's."""
+    import mpmath
+
+    from sccli.kernels.compiled.measure import sigma_min
+
+    rng = np.random.default_rng(21)
+    eps = np.finfo(float).eps
+    mpmath.mp.dps = 50
+    for low in (1e-4, 1e-8, 1e-11, 1e-14):
+        sigma = np.array([3.0, 2.0, 1.5, 1.0, 0.5, low])
+        a = _with_singular_values(rng, 6, 6, sigma)
+        exact = min(mpmath.svd_r(mpmath.matrix(a.tolist()), compute_uv=False))
+        got = sigma_min(a.copy())
+        lapack = np.linalg.svd(a, compute_uv=False)[-1]
+        assert abs(got - float(exact)) <= 8 * eps * 3.0
+        assert abs(lapack - float(exact)) <= 8 * eps * 3.0  # the same class as LAPACK's
