@@ -161,6 +161,7 @@ def rk4(chains, u, gain, prof, normalize, lo, hi, h, k0, buf):
             q[i] = buf[j, i]
         t = (k0 + j) * h
         code = OK if finite(q) else DOMAIN
+        b_mid = profile(prof, t + h2)  # b of the two middle stages, once
         if code == OK:
             point(chains, u, q, eta, js, d)
             code = rate(eta, js, d, gain, profile(prof, t), normalize, work, s1)
@@ -168,25 +169,31 @@ def rk4(chains, u, gain, prof, normalize, lo, hi, h, k0, buf):
             return j, code
         if not lo <= q[0] <= hi:
             return j, STOPPED
+        zero = 0.0  # finite(y) in the same loop
         for i in range(n1):
             y[i] = q[i] + h2 * s1[i]
-        code = OK if finite(y) else DOMAIN
+            zero += 0.0 * y[i]
+        code = OK if zero == 0.0 else DOMAIN
         if code == OK:
             point(chains, u, y, eta, js, d)
-            code = rate(eta, js, d, gain, profile(prof, t + h2), normalize, work, s2)
+            code = rate(eta, js, d, gain, b_mid, normalize, work, s2)
         if code != OK:
             return j, code
+        zero = 0.0  # finite(y) in the same loop
         for i in range(n1):
             y[i] = q[i] + h2 * s2[i]
-        code = OK if finite(y) else DOMAIN
+            zero += 0.0 * y[i]
+        code = OK if zero == 0.0 else DOMAIN
         if code == OK:
             point(chains, u, y, eta, js, d)
-            code = rate(eta, js, d, gain, profile(prof, t + h2), normalize, work, s3)
+            code = rate(eta, js, d, gain, b_mid, normalize, work, s3)
         if code != OK:
             return j, code
+        zero = 0.0  # finite(y) in the same loop
         for i in range(n1):
             y[i] = q[i] + h * s3[i]
-        code = OK if finite(y) else DOMAIN
+            zero += 0.0 * y[i]
+        code = OK if zero == 0.0 else DOMAIN
         if code == OK:
             point(chains, u, y, eta, js, d)
             code = rate(eta, js, d, gain, profile(prof, t + h), normalize, work, s4)

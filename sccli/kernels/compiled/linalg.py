@@ -60,7 +60,7 @@ def determinant(a):
     return determinant_in_place(a.copy())
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def determinant_in_place(a):
     """:func:`determinant` of ``a``, which it destroys (no copy: for a loop with scratch)."""
     det = 1.0

@@ -159,7 +159,7 @@ def sigma_min_diagonal(a, b):
     return math.sqrt(d1 + mu)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _sigma_min_2(a1, a2, b1, b2):
     """:func:`sigma_min_diagonal` for ``n = 2`` in closed form, with high relative accuracy:
     ``lambda_min = det / lambda_max`` of ``M M^T``, where ``det`` is the sum of the squared
@@ -286,7 +286,7 @@ def platform_into(d_pose, w, dp_hat, b, lu):
     return _platform_of(dp_hat, b, lu)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _platform_of(a, b, lu):
     """``(p, p_det)`` of one row-normalised ``D_p phi`` ``a (n, dof)`` (see :func:`platform`);
     ``b, lu``: :func:`platform_scratch` (``a`` is copied into them)."""
