@@ -5,7 +5,8 @@
 * :mod:`~sccli.kernels.compiled.linear` - the linearization of :func:`sccli.core.sc.linearize`;
 * :mod:`~sccli.kernels.compiled.measure` - the measures of :func:`sccli.core.sc.measures`;
 * :mod:`~sccli.kernels.compiled.linalg` - Gaussian elimination (solve, determinant);
-* :mod:`~sccli.kernels.compiled.locate` - Brent's location loops of :mod:`sccli.core.locate`.
+* :mod:`~sccli.kernels.compiled.locate` - Brent's location loops of :mod:`sccli.core.locate`;
+* :mod:`~sccli.kernels.compiled.samples` - a run's samples evaluated in one pass.
 
 Importing this package imports numba and compiles nothing; the functions compile on first
 call (``cache=True``: once per machine, then loaded from ``__pycache__``).
@@ -18,7 +19,7 @@ from sccli.kernels.compiled.field import (
     NONFINITE,
     OK,
     STOPPED,
-    field,
+    finite,
     point,
     profile,
     profiles,
@@ -42,7 +43,7 @@ from sccli.kernels.compiled.measure import (
 __all__ = [
     "DIVISION", "DOMAIN", "NONFINITE", "OK", "STOPPED", "bordered_newton", "determinant",
     "evaluate_one",
-    "field", "linearize", "linearize_one", "measures_diagonal", "measures_one", "newton",
+    "finite", "linearize", "linearize_one", "measures_diagonal", "measures_one", "newton",
     "null_space_one", "platform", "platform_one", "point", "profile", "profiles", "rate",
     "rates", "residual", "rk4", "solve", "sigma_min", "sigma_min_diagonal", "smoothstep5",
 ]  # fmt: skip

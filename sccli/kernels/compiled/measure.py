@@ -8,24 +8,24 @@ import math
 import numpy as np
 from numba import njit
 
-from sccli.kernels.compiled.linalg import determinant
+from sccli.kernels.compiled.linalg import determinant_in_place
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def measures_diagonal(d_pose, tangent, j_s, d_theta, w, scale, theta, s_chain, s, nu):
     """The scale-free measures of :func:`sccli.core.sc.measures` for diagonal ``J_theta`` at
     ``N`` points, into ``theta, s_chain (N, n)`` and ``s, nu (N,)``."""
     n = d_pose.shape[1]
     col_a, col_b = np.empty(n), np.empty(n)
     for k in range(d_pose.shape[0]):
-        s[k], nu[k] = _measures_at(
+        s[k], nu[k] = measures_at(
             d_pose[k], tangent[k], j_s[k], d_theta[k], w, scale, theta[k], s_chain[k], col_a,
             col_b,
         )  # fmt: skip
 
 
-@njit(cache=True)
-def _measures_at(d_pose, tangent, j_s, d_theta, w, scale, theta, s_chain, col_a, col_b):
+@njit(cache=True, error_model="numpy")
+def measures_at(d_pose, tangent, j_s, d_theta, w, scale, theta, s_chain, col_a, col_b):
     """:func:`measures_diagonal` at one point: ``theta, s_chain (n,)`` in place, returns the
     ``s`` and ``nu`` measures (``col_a, col_b``: scratch, shape ``(n,)``)."""
     n, dof = d_pose.shape
@@ -51,25 +51,30 @@ def _measures_at(d_pose, tangent, j_s, d_theta, w, scale, theta, s_chain, col_a,
     return top, sigma_min_diagonal(col_a, col_b)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def measures_one(d_pose, tangent, j_s, d_theta, w, scale, out):
     """Every measure of :func:`sccli.core.sc.measures` at one point (diagonal ``J_theta``),
     platform measures included, in one call: ``out (2n + 4,)`` = ``theta (n), s_chain (n),
     s, nu, p, p_det``."""
     n = d_pose.shape[0]
-    out[2 * n], out[2 * n + 1] = _measures_at(
+    out[2 * n], out[2 * n + 1] = measures_at(
         d_pose, tangent, j_s, d_theta, w, scale, out[:n], out[n : 2 * n], np.empty(n),
         np.empty(n),
     )  # fmt: skip
     out[2 * n + 2], out[2 * n + 3] = platform_one(d_pose, w)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def null_space_one(j_s, d, out):
     """:func:`sccli.core.sc.null_space_diagonal` at one point into ``out (n + 1,)``:
     ``nu_0 = prod d_i``, ``nu_i = -j_s,i prod_{j != i} d_j`` (prefix and suffix products)."""
+    null_space_into(j_s, d, np.empty(len(d)), out)
+
+
+@njit(cache=True, error_model="numpy")
+def null_space_into(j_s, d, before, out):
+    """:func:`null_space_one` with the prefix products' scratch ``before (n,)``."""
     n = len(d)
-    before = np.empty(n)
     acc = 1.0
     for i in range(n):
         before[i] = acc
@@ -83,7 +88,7 @@ def null_space_one(j_s, d, out):
         after *= d[i]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def sigma_min_diagonal(a, b):
     """Smallest singular value of ``M = [b | diag(a)]`` (``n x (n+1)``): the square root of
     the smallest eigenvalue of ``M M^T = diag(a^2) + b b^T``.
@@ -154,7 +159,7 @@ def sigma_min_diagonal(a, b):
     return math.sqrt(d1 + mu)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", inline="always")
 def _sigma_min_2(a1, a2, b1, b2):
     """:func:`sigma_min_diagonal` for ``n = 2`` in closed form, with high relative accuracy:
     ``lambda_min = det / lambda_max`` of ``M M^T``, where ``det`` is the sum of the squared
@@ -174,16 +179,25 @@ def _sigma_min_2(a1, a2, b1, b2):
     return math.ldexp(math.sqrt(det / top), e)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def sigma_min(b):
     """Smallest singular value of the ``(m, k)`` matrix ``b`` (``m >= k``; destroyed), by
     one-sided Jacobi: columns are rotated until orthogonal, their norms are then the singular
-    values (accurate to about ``eps`` times the largest, as LAPACK's)."""
+    values (accurate to about ``eps`` times the largest, as LAPACK's).
+
+    A sweep takes the pairs of columns in a round-robin order (:func:`round_robin`: rounds of
+    disjoint pairs), not row by row: the rotations of one round do not depend on each other,
+    so the processor overlaps their chains of divisions and square roots (6 x 6: 30% faster,
+    as many sweeps, the same accuracy; a parallel ordering converges as the cyclic one)."""
     m, k = b.shape
+    even = k + k % 2  # an odd k plays against an absent column once a round
     for _ in range(60):
         rotated = False
-        for p in range(k - 1):
-            for r in range(p + 1, k):
+        for rnd in range(even - 1):
+            for j in range(even // 2):
+                p, r = round_robin(rnd, j, even)
+                if r >= k:
+                    continue
                 alpha, beta, gamma = 0.0, 0.0, 0.0
                 for i in range(m):
                     alpha += b[i, p] * b[i, p]
@@ -211,22 +225,56 @@ def sigma_min(b):
     return low
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", inline="always")
+def round_robin(rnd, j, even):
+    """Pair ``j`` (``0 <= j < even / 2``) of round ``rnd`` (``0 <= rnd < even - 1``) of a
+    round-robin tournament of ``even`` columns (the polygon method): ``(rnd, even - 1)`` and
+    ``rnd +- j`` modulo ``even - 1``; the pairs of a round are disjoint, and every pair of
+    columns meets once in the ``even - 1`` rounds. Returns ``(p, r)``, ``p < r``."""
+    if j == 0:
+        return rnd, even - 1
+    a, c = rnd + j, rnd - j  # modulo even - 1 by one test each (a division costs more)
+    if a >= even - 1:
+        a -= even - 1
+    if c < 0:
+        c += even - 1
+    return min(a, c), max(a, c)
+
+
+@njit(cache=True, error_model="numpy")
 def platform(dp_hat, p, p_det):
     """The platform measures of :func:`sccli.core.platform.platform_measures` at ``N`` points from
     ``dp_hat (N, n, dof)``: ``p`` the smallest singular value, ``p_det`` the determinant when
     square; NaN where an entry is not finite (and ``p_det`` NaN unless ``n = dof``)."""
+    b, lu = platform_scratch(dp_hat.shape[1], dp_hat.shape[2])
     for k in range(dp_hat.shape[0]):
-        p[k], p_det[k] = _platform_of(dp_hat[k])
+        p[k], p_det[k] = _platform_of(dp_hat[k], b, lu)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def platform_one(d_pose, w):
     """``(p, p_det)`` of :func:`sccli.core.platform.platform_measures` at one point from the raw
     ``D_p phi (n, dof)`` and the twist weights (the row-normalised, weighted matrix of
     :func:`sccli.core.platform.platform_matrix` is formed here)."""
     n, dof = d_pose.shape
-    dp_hat = np.empty((n, dof))
+    b, lu = platform_scratch(n, dof)
+    return platform_into(d_pose, w, np.empty((n, dof)), b, lu)
+
+
+@njit(cache=True, error_model="numpy")
+def platform_scratch(n, dof):
+    """The scratch of :func:`platform_into` for ``D_p phi (n, dof)``: ``(max, min)`` for the
+    SVD, ``(n, n)`` for the determinant (empty unless square)."""
+    square = n if n == dof else 0
+    return np.empty((max(n, dof), min(n, dof))), np.empty((square, square))
+
+
+@njit(cache=True, error_model="numpy")
+def platform_into(d_pose, w, dp_hat, b, lu):
+    """:func:`platform_one` with scratch: ``dp_hat (n, dof)`` receives the row-normalised,
+    weighted matrix (as :func:`sccli.core.platform.platform_matrix` forms it); ``b, lu``:
+    :func:`platform_scratch`."""
+    n, dof = d_pose.shape
     for i in range(n):
         row = 0.0
         for j in range(dof):
@@ -235,14 +283,30 @@ def platform_one(d_pose, w):
         row = max(math.sqrt(row), 1e-300)
         for j in range(dof):
             dp_hat[i, j] /= row
-    return _platform_of(dp_hat)
+    return _platform_of(dp_hat, b, lu)
 
 
-@njit(cache=True)
-def _platform_of(a):
-    """``(p, p_det)`` of one row-normalised ``D_p phi`` ``a (n, dof)`` (see :func:`platform`)."""
+@njit(cache=True, error_model="numpy", inline="always")
+def _platform_of(a, b, lu):
+    """``(p, p_det)`` of one row-normalised ``D_p phi`` ``a (n, dof)`` (see :func:`platform`);
+    ``b, lu``: :func:`platform_scratch` (``a`` is copied into them)."""
     n, dof = a.shape
-    if not np.isfinite(a).all():
+    zero = 0.0
+    for i in range(n):
+        for j in range(dof):
+            zero += 0.0 * a[i, j]  # NaN if any entry is not finite
+    if zero != 0.0:
         return np.nan, np.nan
-    p = sigma_min(a.copy() if n >= dof else a.T.copy())
-    return p, (determinant(a) if n == dof else np.nan)
+    for i in range(n):
+        for j in range(dof):
+            if n >= dof:
+                b[i, j] = a[i, j]
+            else:
+                b[j, i] = a[i, j]
+    p = sigma_min(b)
+    if n != dof:
+        return p, np.nan
+    for i in range(n):
+        for j in range(n):
+            lu[i, j] = a[i, j]
+    return p, determinant_in_place(lu)
