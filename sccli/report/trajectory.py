@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import shutil
 import tempfile
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -20,7 +21,7 @@ from rich.text import Text
 
 from sccli.core.text import vector
 from sccli.motion.samples import ARRAYS
-from sccli.report.files import Staged, to_json, write_set
+from sccli.report.files import Background, Staged, to_json, write_set
 from sccli.report.tables import Column, Sheet, display_name, num
 
 
@@ -38,20 +39,61 @@ def csv_columns(n: int) -> list[str]:
     )
 
 
+#: Seconds of Python's ``"%.15g" % x`` per value (0.4 us on the quiet 2-core machine).
+PYTHON_FORMAT = 0.4e-6
+#: Seconds the compiled formatter (:mod:`sccli.kernels.compiled.text`) costs before its
+#: first row, from numba's cache: 0.02-0.03 s in a process whose compiled kernels have run
+#: (numba and LLVM started), 0.6-0.8 s in one that has not loaded numba (its import and
+#: LLVM's start). Measured as whole processes formatting 13 columns (18:22 UTC, load 3):
+#: Python against compiled, 50,000 rows 0.36 / 1.00 s, 100,000 rows 0.75 / 0.82 s,
+#: 150,000 rows 1.15 / 0.94 s: a fresh process breaks even near 1.5 million values.
+TEXT_LOADED, TEXT_LOAD = 0.03, 0.7
+#: The same when the formatter is not cached yet (compiled once per install: 2-3 s).
+TEXT_COMPILE = 3.0
+
+
+def compiled_text(values: int) -> bool:
+    """Whether formatting ``values`` numbers pays for the compiled formatter in this
+    process (:mod:`sccli.kernels.policy`: ``SCCLI_KERNELS=numpy`` never loads numba,
+    ``numba`` always does)."""
+    from sccli.kernels import policy
+
+    mode = policy.choice()
+    if mode == "numpy" or not policy.available():
+        return False
+    if mode == "numba":
+        return True
+    python = values * PYTHON_FORMAT
+    if python <= TEXT_LOADED:  # below the least it costs: no need to look at the cache
+        return False
+    cost = TEXT_LOADED if policy.loaded() else TEXT_LOAD
+    if not policy.cached(("text",)):
+        cost += TEXT_COMPILE
+    return python > cost
+
+
 class CsvTrajectory:
     """``trajectory.csv`` written as the run goes (a sink of
     :func:`sccli.motion.track.track_stream`): the header, then each chunk's rows as
     ``%.15g``, into a :class:`~sccli.report.files.Staged` file that :func:`write_track`
-    renames with ``summary.json``."""
+    renames with ``summary.json``.
+
+    The rows are Python's ``"%.15g" % x``, or the same bytes from the compiled formatter
+    (:func:`sccli.kernels.compiled.text.csv_pieces`) once the values expected (``rows``,
+    the run's samples if known, or those written so far) pay for it (:func:`compiled_text`);
+    that formatter runs in a :class:`~sccli.report.files.Background` thread, beside the run.
+    """
 
     name = "trajectory.csv"
 
-    def __init__(self, folder: Path, n: int, extra=()):
+    def __init__(self, folder: Path, n: int, extra=(), rows: int = 0):
         self.columns = csv_columns(n) + list(extra)
-        self.file = Staged(Path(folder) / self.name)
+        self.file = Staged(Path(folder) / self.name, binary=True)
         self.row = ",".join(["%.15g"] * len(self.columns)) + "\n"
+        self.rows, self.written = rows, 0
+        self.pieces = self.background = None  # the compiled formatter, once it pays
         try:
-            self.file.write(",".join(self.columns) + "\n")
+            self.file.write((",".join(self.columns) + "\n").encode())
         except BaseException:
             self.file.discard()
             raise
@@ -61,14 +103,29 @@ class CsvTrajectory:
         data = np.column_stack([getattr(samples, name) for name in ARRAYS])
         if more is not None:
             data = np.column_stack([data, more])
-        self.file.write((self.row * len(data)) % tuple(data.ravel().tolist()))
+        self.written += len(data)
+        values = max(self.rows, self.written) * data.shape[1]
+        if self.background is None and compiled_text(values):
+            from sccli.kernels.compiled.text import csv_pieces
+
+            self.pieces, self.background = csv_pieces, Background(self.file, depth=1)
+        if self.background is None:
+            self.file.write(((self.row * len(data)) % tuple(data.ravel().tolist())).encode())
+        else:
+            self.background.submit(partial(self.pieces, data))
 
     def finish(self):
         """The :class:`~sccli.report.files.Staged` file, complete."""
+        if self.background is not None:
+            self.background.close()
         return self.file
 
     def discard(self) -> None:
-        self.file.discard()
+        try:
+            if self.background is not None:
+                self.background.cancel()
+        finally:
+            self.file.discard()
 
 
 class NpzTrajectory:
@@ -79,8 +136,8 @@ class NpzTrajectory:
 
     name = "trajectory.npz"
 
-    def __init__(self, folder: Path, n: int, extra=()):
-        self.folder, self.rows, self.widths = Path(folder), 0, {}
+    def __init__(self, folder: Path, n: int, extra=(), rows: int = 0):
+        self.folder, self.rows, self.widths = Path(folder), 0, {}  # (rows: as CsvTrajectory)
         # extra columns ``tau_1..tau_n, power_1..`` become arrays ``tau``, ``power`` (N, n)
         self.extra = list(dict.fromkeys(name.rsplit("_", 1)[0] for name in extra))
         names = [*ARRAYS, *self.extra]

@@ -6,7 +6,9 @@
 * :mod:`~sccli.kernels.compiled.measure` - the measures of :func:`sccli.core.sc.measures`;
 * :mod:`~sccli.kernels.compiled.linalg` - Gaussian elimination (solve, determinant);
 * :mod:`~sccli.kernels.compiled.locate` - Brent's location loops of :mod:`sccli.core.locate`;
-* :mod:`~sccli.kernels.compiled.samples` - a run's samples evaluated in one pass.
+* :mod:`~sccli.kernels.compiled.samples` - a run's samples evaluated in one pass;
+* :mod:`~sccli.kernels.compiled.text` - the ``%.15g`` rows of ``trajectory.csv`` (imported
+  by the CSV writer alone, where it pays: :mod:`sccli.report.trajectory`).
 
 Importing this package imports numba and compiles nothing; the functions compile on first
 call (``cache=True``: once per machine, then loaded from ``__pycache__``).
