@@ -188,9 +188,14 @@ def test_unreachable_start_message():
     assert "not reachable" in res.stderr and "chain" in res.stderr
 
 
-def test_numerical_failure_exits_3_and_keeps_events(tmp_path, monkeypatch):
+@pytest.mark.parametrize("kernels", ["numpy", "numba"])
+def test_numerical_failure_exits_3_and_keeps_events(tmp_path, monkeypatch, kernels):
     """A corrector that gives up past arc length 4 (after the first S1, before the curve
-    closes at 12.5): exit 3, place and reason, the events found so far written."""
+    closes at 12.5): exit 3, place and reason, the events found so far written; on either
+    stepper (Python's, or the compiled one of the quiet steps)."""
+    if kernels == "numba":
+        pytest.importorskip("numba")
+    monkeypatch.setenv("SCCLI_KERNELS", kernels)
 
     class Failing(classify_module.Stepper):
         def advance(self):
@@ -198,7 +203,17 @@ def test_numerical_failure_exits_3_and_keeps_events(tmp_path, monkeypatch):
                 return None, "injected corrector failure"
             return super().advance()
 
+    from sccli.kernels.trace import CompiledCurve
+
+    quiet = CompiledCurve.quiet
+
+    def failing_quiet(self, stepper, samples, left, ends, budget):
+        if abs(stepper.last.arc) > 4.0:
+            return [], None, "injected corrector failure", left, 0
+        return quiet(self, stepper, samples, left, ends, 1)  # one step at a time
+
     monkeypatch.setattr(classify_module, "Stepper", Failing)
+    monkeypatch.setattr(CompiledCurve, "quiet", failing_quiet)
     res = run("five_bar_paper", "--direction", "+1", "--out", str(tmp_path), "--quiet")
     assert res.exit_code == 3
     assert "numerical failure at s =" in res.stderr and "injected corrector failure" in res.stderr
