@@ -21,7 +21,7 @@ from sccli.kernels.model import ARM, HALF_ROD2, PRISMATIC
 OK, DIVISION, DOMAIN, NONFINITE, STOPPED = 0, 1, 2, 3, 4
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def chain(chains, u, s, th, i):
     """Chain ``i`` at path parameter ``s`` and actuator coordinate ``th``: its rod vector
     ``r = (rx, ry, rz)``, ``eta_i``, ``j_s,i`` and ``d_ii`` (the formulas of
@@ -46,7 +46,7 @@ def chain(chains, u, s, th, i):
     return rx, ry, rz, eta, rx * u[0] + ry * u[1] + rz * u[2], d
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def point(chains, u, q, eta, js, d):
     """``eta``, ``j_s`` and the diagonal of ``D_theta phi`` at ``q = (s, theta)`` (in place;
     the RK4 loop's innermost call)."""
@@ -54,7 +54,7 @@ def point(chains, u, q, eta, js, d):
         _, _, _, eta[i], js[i], d[i] = chain(chains, u, q[0], q[1 + i], i)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def rate(eta, js, d, gain, b, normalize, work, out):
     """Eq. 19 for diagonal ``J_theta``: ``qdot`` into ``out`` (``min_norm_diagonal``).
 
@@ -103,7 +103,7 @@ def rate(eta, js, d, gain, b, normalize, work, out):
     return OK
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def smoothstep5(x):
     if x <= 0.0:
         return 0.0
@@ -112,7 +112,7 @@ def smoothstep5(x):
     return x * x * x * (10.0 + x * (-15.0 + 6.0 * x))
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def profile(p, t):
     """``b(t)`` of a packed profile ``p = (kind, sign * value, up, down, duration)``:
     kind 0 constant, 1 quintic (:mod:`sccli.motion.profiles`)."""
@@ -127,22 +127,24 @@ def profile(p, t):
     return p[1] * r
 
 
-@njit(cache=True, inline="always")
-def field(chains, u, gain, prof, normalize, t, q, eta, js, d, work, out):
-    """The SC field ``f(t, q)`` into ``out``; a code (:data:`DOMAIN` on a non-finite ``q``).
-    ``eta, js, d``: scratch, shape ``(n,)``; ``work``: scratch of :func:`rate`."""
-    finite = True
+@njit(cache=True, error_model="numpy", inline="always")
+def finite(q) -> bool:
+    """All of ``q`` is finite: ``0 * x`` is ``+-0`` for a finite ``x``, NaN for an inf or NaN,
+    so one test of the sum answers for all (no branch per element)."""
+    zero = 0.0
     for j in range(len(q)):
-        finite = finite and math.isfinite(q[j])
-    if not finite:
-        return DOMAIN
-    point(chains, u, q, eta, js, d)
-    return rate(eta, js, d, gain, profile(prof, t), normalize, work, out)
+        zero += 0.0 * q[j]
+    return zero == 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def rk4(chains, u, gain, prof, normalize, lo, hi, h, k0, buf):
     """RK4 steps ``k0 .. k0 + len(buf) - 2`` from the state ``buf[0]``, writing ``buf[j + 1]``.
+
+    Each stage evaluates the SC field ``f(t, y)``: :data:`DOMAIN` on a non-finite ``y``, else
+    :func:`point` and :func:`rate` with ``b = profile(t)``. The four stages are written out
+    here, not through a helper that calls ``point`` and ``rate``: numba's inlining of such a
+    helper (three levels deep) made the loop about twice as slow, the same bits.
 
     Returns ``(j, code)``: the steps taken and why the run ended (:data:`OK` when all were
     taken; :data:`STOPPED`: ``s`` outside ``[lo, hi]`` at the start of step ``k0 + j``).
@@ -153,28 +155,48 @@ def rk4(chains, u, gain, prof, normalize, lo, hi, h, k0, buf):
     eta, js, d = np.zeros(n), np.zeros(n), np.zeros(n)
     work = np.zeros((5, n1))
     s1, s2, s3, s4 = np.zeros(n1), np.zeros(n1), np.zeros(n1), np.zeros(n1)
-    y = np.zeros(n1)
+    q, y = np.zeros(n1), np.zeros(n1)
     for j in range(buf.shape[0] - 1):
-        q = buf[j]
+        for i in range(n1):  # a copy, not the view buf[j]: a view per step costs more
+            q[i] = buf[j, i]
         t = (k0 + j) * h
-        code = field(chains, u, gain, prof, normalize, t, q, eta, js, d, work, s1)
+        code = OK if finite(q) else DOMAIN
+        b_mid = profile(prof, t + h2)  # b of the two middle stages, once
+        if code == OK:
+            point(chains, u, q, eta, js, d)
+            code = rate(eta, js, d, gain, profile(prof, t), normalize, work, s1)
         if code != OK:
             return j, code
         if not lo <= q[0] <= hi:
             return j, STOPPED
+        zero = 0.0  # finite(y) in the same loop
         for i in range(n1):
             y[i] = q[i] + h2 * s1[i]
-        code = field(chains, u, gain, prof, normalize, t + h2, y, eta, js, d, work, s2)
+            zero += 0.0 * y[i]
+        code = OK if zero == 0.0 else DOMAIN
+        if code == OK:
+            point(chains, u, y, eta, js, d)
+            code = rate(eta, js, d, gain, b_mid, normalize, work, s2)
         if code != OK:
             return j, code
+        zero = 0.0  # finite(y) in the same loop
         for i in range(n1):
             y[i] = q[i] + h2 * s2[i]
-        code = field(chains, u, gain, prof, normalize, t + h2, y, eta, js, d, work, s3)
+            zero += 0.0 * y[i]
+        code = OK if zero == 0.0 else DOMAIN
+        if code == OK:
+            point(chains, u, y, eta, js, d)
+            code = rate(eta, js, d, gain, b_mid, normalize, work, s3)
         if code != OK:
             return j, code
+        zero = 0.0  # finite(y) in the same loop
         for i in range(n1):
             y[i] = q[i] + h * s3[i]
-        code = field(chains, u, gain, prof, normalize, t + h, y, eta, js, d, work, s4)
+            zero += 0.0 * y[i]
+        code = OK if zero == 0.0 else DOMAIN
+        if code == OK:
+            point(chains, u, y, eta, js, d)
+            code = rate(eta, js, d, gain, profile(prof, t + h), normalize, work, s4)
         if code != OK:
             return j, code
         total = 0.0
@@ -186,17 +208,22 @@ def rk4(chains, u, gain, prof, normalize, lo, hi, h, k0, buf):
     return buf.shape[0] - 1, OK
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def rates(eta, j_s, d_theta, gain, b, normalize, out):
-    """Eq. 19 at ``N`` points (:func:`rate` on each); NaN where ``nu = 0`` exactly."""
+    """Eq. 19 at ``N`` points (:func:`rate` on each); NaN where ``nu = 0`` exactly. Each point
+    is copied into scratch (a view per point costs more than the arithmetic)."""
     count, n = eta.shape
     work = np.zeros((5, n + 1))
+    e, js, d, y = np.empty(n), np.empty(n), np.empty(n), np.empty(n + 1)
     for k in range(count):
-        if rate(eta[k], j_s[k], d_theta[k], gain, b[k], normalize, work, out[k]) != OK:
-            out[k, :] = np.nan
+        for i in range(n):
+            e[i], js[i], d[i] = eta[k, i], j_s[k, i], d_theta[k, i]
+        code = rate(e, js, d, gain, b[k], normalize, work, y)
+        for i in range(n + 1):
+            out[k, i] = y[i] if code == OK else np.nan
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def profiles(p, t, out):
     """``b(t)`` of a packed profile at every ``t`` (:func:`profile`)."""
     for k in range(len(t)):

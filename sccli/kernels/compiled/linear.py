@@ -10,7 +10,7 @@ from sccli.kernels.compiled.measure import measures_one, null_space_one
 from sccli.kernels.model import POSE
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def linearize_one(chains, u, q, eta, js, d, d_pose):
     """``eta, js, d (n,)`` at ``q (n+1,)`` as :func:`~sccli.kernels.compiled.field.point`
     (:func:`~sccli.kernels.compiled.field.chain`), and the rows of ``D_p phi`` on the twist
@@ -18,17 +18,16 @@ def linearize_one(chains, u, q, eta, js, d, d_pose):
     point platform, ``(r_i, (R a_i) x r_i)`` on a pose platform (planar: the z component
     of the cross product; :mod:`sccli.mechanisms.platforms`)."""
     dof = d_pose.shape[1]
-    for i in range(chains.shape[0]):
-        c = chains[i]
+    for i in range(chains.shape[0]):  # no row view: a view per chain costs more than the rest
         rx, ry, rz, eta[i], js[i], d[i] = chain(chains, u, q[0], q[1 + i], i)
-        if c[POSE] == 0.0:
+        if chains[i, POSE] == 0.0:
             d_pose[i, 0] = rx
             if dof > 1:
                 d_pose[i, 1] = ry
             if dof > 2:
                 d_pose[i, 2] = rz
             continue
-        lx, ly, lz = c[15], c[16], c[17]
+        lx, ly, lz = chains[i, 15], chains[i, 16], chains[i, 17]
         if dof == 3:  # planar pose: (rx, ry, lever x r)
             d_pose[i, 0], d_pose[i, 1] = rx, ry
             d_pose[i, 2] = lx * ry - ly * rx
@@ -39,14 +38,14 @@ def linearize_one(chains, u, q, eta, js, d, d_pose):
             d_pose[i, 5] = lx * ry - ly * rx
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def linearize(chains, u, q, eta, js, d, d_pose):
     """:func:`linearize_one` at ``N`` points ``q (N, n+1)``."""
     for k in range(q.shape[0]):
         linearize_one(chains, u, q[k], eta[k], js[k], d[k], d_pose[k])
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def evaluate_one(chains, u, q, tangent, w, scale, buf):
     """Everything the location loops ask of one point, in one call, into ``buf`` (one array:
     numba checks each argument of a call) as ``eta, j_s, d (n each), nu (n + 1)``, the
