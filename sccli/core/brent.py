@@ -7,6 +7,14 @@ they return the same numbers. Why not scipy's: importing ``scipy.optimize`` cost
 0.37 s, more than a whole ``scp classify`` of the paper's five-bar after this package's own
 imports, for two loops of 40 lines whose cost is in the function evaluations anyway.
 ``tests/test_brent.py`` compares both with scipy's on many functions.
+
+Each method is written once, as steps on a state array (:func:`brent_step`,
+:func:`fmin_propose`, :func:`fmin_accept`) that leave the function evaluations to their caller:
+:func:`brentq` and :func:`fminbound` drive them in Python, and the compiled location loops
+(:mod:`sccli.kernels.compiled.locate`) compile the same steps with numba and drive them there.
+The steps use only float arithmetic, ``abs``, ``min``, ``max`` and :mod:`math` (and call no
+other function of ours, which numba could not compile with them), so both give the same
+numbers.
 """
 
 from __future__ import annotations
@@ -14,14 +22,23 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 
+import numpy as np
+
 #: scipy's defaults: relative tolerance of ``brentq`` and its iteration limit.
 RTOL = 4 * 2.220446049250313e-16
 MAXITER = 100
 #: scipy's defaults for the bounded minimiser: absolute tolerance and evaluation limit.
 XATOL = 1e-5
 MAXFUN = 500
-_SQRT_EPS = math.sqrt(2.2e-16)
-_GOLDEN = 0.5 * (3.0 - math.sqrt(5.0))
+SQRT_EPS = math.sqrt(2.2e-16)
+GOLDEN = 0.5 * (3.0 - math.sqrt(5.0))
+#: The state of :func:`brent_step`: the current and previous iterates, the other end of the
+#: bracket (block), their function values, and the previous two steps.
+XPRE, XCUR, XBLK, FPRE, FCUR, FBLK, SPRE, SCUR = range(8)
+#: The state of :func:`fmin_propose` / :func:`fmin_accept`: the bracket, the three best points
+#: (``xf`` best, ``nfc`` second, ``fulc`` third) and their values, the last two steps, the
+#: bracket's midpoint, the tolerances and the number of evaluations.
+A, B, XF, NFC, FULC, FX, FNFC, FFULC, RAT, E, XM, TOL1, TOL2, NUM = range(14)
 
 
 def brentq(
@@ -46,33 +63,60 @@ def brentq(
     """
     if not xtol > 0 or rtol < RTOL:
         raise ValueError(f"xtol must be > 0 and rtol >= {RTOL:g}")
-    xpre, xcur = float(a), float(b)
-    fpre, fcur = float(f(xpre)), float(f(xcur))
-    if fpre == 0:
-        return xpre
-    if fcur == 0:
-        return xcur
-    if math.copysign(1.0, fpre) == math.copysign(1.0, fcur):
+    fa, fb = float(f(float(a))), float(f(float(b)))
+    if fa == 0:
+        return float(a)
+    if fb == 0:
+        return float(b)
+    if math.copysign(1.0, fa) == math.copysign(1.0, fb):
         raise ValueError("f(a) and f(b) must have different signs")
-    xblk = fblk = spre = scur = 0.0
+    state = brent_start(float(a), float(b), fa, fb)
     for _ in range(maxiter):
-        if fpre != 0 and fcur != 0 and math.copysign(1.0, fpre) != math.copysign(1.0, fcur):
-            xblk, fblk = xpre, fpre
-            spre = scur = xcur - xpre
-        if abs(fblk) < abs(fcur):
-            xpre, xcur, xblk = xcur, xblk, xcur
-            fpre, fcur, fblk = fcur, fblk, fcur
-        delta = (xtol + rtol * abs(xcur)) / 2
-        sbis = (xblk - xcur) / 2
-        if fcur == 0 or abs(sbis) < delta:
-            return xcur
+        if brent_step(state, xtol, rtol):
+            return float(state[XCUR])
+        state[FCUR] = float(f(float(state[XCUR])))
+    raise RuntimeError(f"brentq: no convergence after {maxiter} iterations (x = {state[XCUR]!r})")
+
+
+def brent_start(a: float, b: float, fa: float, fb: float) -> np.ndarray:
+    """The state of :func:`brent_step` for the bracket ``[a, b]`` (values ``fa``, ``fb``)."""
+    state = np.zeros(8)
+    state[XPRE], state[XCUR], state[FPRE], state[FCUR] = a, b, fa, fb
+    return state
+
+
+def brent_step(state: np.ndarray, xtol: float, rtol: float) -> bool:
+    """One iteration of Brent's method: True when ``state[XCUR]`` is the root; else it is
+    moved to the next point, whose function value the caller puts in ``state[FCUR]``."""
+    xpre, xcur, xblk = float(state[XPRE]), float(state[XCUR]), float(state[XBLK])
+    fpre, fcur, fblk = float(state[FPRE]), float(state[FCUR]), float(state[FBLK])
+    spre, scur = float(state[SPRE]), float(state[SCUR])
+    if fpre != 0 and fcur != 0 and math.copysign(1.0, fpre) != math.copysign(1.0, fcur):
+        xblk, fblk = xpre, fpre
+        spre = scur = xcur - xpre
+    if abs(fblk) < abs(fcur):
+        xpre, xcur, xblk = xcur, xblk, xcur
+        fpre, fcur, fblk = fcur, fblk, fcur
+    delta = (xtol + rtol * abs(xcur)) / 2
+    sbis = (xblk - xcur) / 2
+    done = fcur == 0 or abs(sbis) < delta
+    if not done:
         if abs(spre) > delta and abs(fcur) < abs(fpre):
             if xpre == xblk:  # interpolate (secant)
-                stry = _ratio(-fcur * (xcur - xpre), fcur - fpre)
+                num, den = -fcur * (xcur - xpre), fcur - fpre
             else:  # extrapolate (inverse quadratic)
                 dpre = (fpre - fcur) / (xpre - xcur)
                 dblk = (fblk - fcur) / (xblk - xcur)
-                stry = _ratio(-fcur * (fblk * dblk - fpre * dpre), dblk * dpre * (fblk - fpre))
+                num, den = -fcur * (fblk * dblk - fpre * dpre), dblk * dpre * (fblk - fpre)
+            # num / den as C computes it (scipy's brentq is C): inf or NaN for a zero
+            # denominator (underflowed products of tiny values), which the test below
+            # rejects for a bisection step, instead of Python's ZeroDivisionError
+            if den == 0:
+                stry = (
+                    math.nan if num == 0 else math.copysign(math.inf, num) * math.copysign(1.0, den)
+                )
+            else:
+                stry = num / den
             if 2 * abs(stry) < min(abs(spre), 3 * abs(sbis) - delta):
                 spre, scur = scur, stry  # a good short step
             else:
@@ -81,17 +125,10 @@ def brentq(
             spre = scur = sbis
         xpre, fpre = xcur, fcur
         xcur += scur if abs(scur) > delta else (delta if sbis > 0 else -delta)
-        fcur = float(f(xcur))
-    raise RuntimeError(f"brentq: no convergence after {maxiter} iterations (x = {xcur!r})")
-
-
-def _ratio(num: float, den: float) -> float:
-    """``num / den`` as C computes it (scipy's brentq is C): ``inf`` or NaN for a zero
-    denominator (underflowed products of tiny values), which the step test then rejects for a
-    bisection step, instead of Python's ZeroDivisionError."""
-    if den == 0:
-        return math.nan if num == 0 else math.copysign(math.inf, num) * math.copysign(1.0, den)
-    return num / den
+    state[XPRE], state[XCUR], state[XBLK] = xpre, xcur, xblk
+    state[FPRE], state[FCUR], state[FBLK] = fpre, fcur, fblk
+    state[SPRE], state[SCUR] = spre, scur
+    return done
 
 
 def fminbound(
@@ -109,67 +146,110 @@ def fminbound(
     """
     if not (math.isfinite(lo) and math.isfinite(hi)) or lo > hi:
         raise ValueError(f"bounds must be finite with lo <= hi, got [{lo!r}, {hi!r}]")
-    a, b = float(lo), float(hi)
-    fulc = a + _GOLDEN * (b - a)
-    nfc = xf = fulc
-    rat = e = 0.0
-    fx = float(f(xf))
-    num = 1
-    ffulc = fnfc = fx
-    xm = 0.5 * (a + b)
-    tol1 = _SQRT_EPS * abs(xf) + xatol / 3.0
-    tol2 = 2.0 * tol1
-    while abs(xf - xm) > tol2 - 0.5 * (b - a):
-        golden = True
-        if abs(e) > tol1:  # try a parabolic fit
-            golden = False
-            r = (xf - nfc) * (fx - ffulc)
-            q = (xf - fulc) * (fx - fnfc)
-            p = (xf - fulc) * q - (xf - nfc) * r
-            q = 2.0 * (q - r)
-            if q > 0.0:
-                p = -p
-            q = abs(q)
-            r, e = e, rat
-            if abs(p) < abs(0.5 * q * r) and q * (a - xf) < p < q * (b - xf):
-                rat = (p + 0.0) / q
-                x = xf + rat
-                if (x - a) < tol2 or (b - x) < tol2:
-                    rat = tol1 * _sign(xm - xf)
-            else:
-                golden = True
-        if golden:
-            e = (a - xf) if xf >= xm else (b - xf)
-            rat = _GOLDEN * e
-        x = xf + _sign(rat) * max(abs(rat), tol1)
-        fu = float(f(x))
-        num += 1
-        if fu <= fx:
-            if x >= xf:
-                a = xf
-            else:
-                b = xf
-            fulc, ffulc = nfc, fnfc
-            nfc, fnfc = xf, fx
-            xf, fx = x, fu
-        else:
-            if x < xf:
-                a = x
-            else:
-                b = x
-            if fu <= fnfc or nfc == xf:
-                fulc, ffulc = nfc, fnfc
-                nfc, fnfc = x, fu
-            elif fu <= ffulc or fulc == xf or fulc == nfc:  # noqa: SIM109 (NaN: == not "in")
-                fulc, ffulc = x, fu
-        xm = 0.5 * (a + b)
-        tol1 = _SQRT_EPS * abs(xf) + xatol / 3.0
-        tol2 = 2.0 * tol1
-        if num >= maxfun:
+    state = fmin_start(float(lo), float(hi))
+    fmin_first(state, float(f(float(state[XF]))), xatol)
+    while fmin_more(state):
+        x = fmin_propose(state)
+        if fmin_accept(state, x, float(f(x)), xatol, maxfun):
             break
-    return xf, fx
+    return float(state[XF]), float(state[FX])
 
 
-def _sign(x: float) -> float:
-    """``np.sign(x) + (x == 0)``: +1 for zero, as scipy's minimiser steps (NaN stays NaN)."""
-    return x if x != x else (-1.0 if x < 0 else 1.0)
+def fmin_start(lo: float, hi: float) -> np.ndarray:
+    """The state of the bounded minimiser on ``[lo, hi]``; ``f`` is first wanted at
+    ``state[XF]`` (then :func:`fmin_first`)."""
+    state = np.zeros(14)
+    state[A], state[B] = lo, hi
+    state[FULC] = state[NFC] = state[XF] = lo + GOLDEN * (hi - lo)
+    return state
+
+
+def fmin_first(state: np.ndarray, fx: float, xatol: float) -> None:
+    """Take ``f`` at the first point."""
+    state[FX] = state[FFULC] = state[FNFC] = fx
+    state[NUM] = 1
+    state[XM] = 0.5 * (state[A] + state[B])
+    state[TOL1] = SQRT_EPS * abs(state[XF]) + xatol / 3.0
+    state[TOL2] = 2.0 * state[TOL1]
+
+
+def fmin_more(state: np.ndarray) -> bool:
+    """The bracket is still wider than the tolerance."""
+    return abs(state[XF] - state[XM]) > state[TOL2] - 0.5 * (state[B] - state[A])
+
+
+def fmin_propose(state: np.ndarray) -> float:
+    """The next point to evaluate: a parabolic step where it is acceptable, else golden."""
+    a, b, xf, nfc, fulc = (
+        float(state[A]),
+        float(state[B]),
+        float(state[XF]),
+        float(state[NFC]),
+        float(state[FULC]),
+    )
+    fx, fnfc, ffulc = float(state[FX]), float(state[FNFC]), float(state[FFULC])
+    rat, e, xm = float(state[RAT]), float(state[E]), float(state[XM])
+    tol1, tol2 = float(state[TOL1]), float(state[TOL2])
+    golden = True
+    if abs(e) > tol1:  # try a parabolic fit
+        golden = False
+        r = (xf - nfc) * (fx - ffulc)
+        q = (xf - fulc) * (fx - fnfc)
+        p = (xf - fulc) * q - (xf - nfc) * r
+        q = 2.0 * (q - r)
+        if q > 0.0:
+            p = -p
+        q = abs(q)
+        r, e = e, rat
+        if abs(p) < abs(0.5 * q * r) and q * (a - xf) < p < q * (b - xf):
+            rat = (p + 0.0) / q
+            x = xf + rat
+            if (x - a) < tol2 or (b - x) < tol2:
+                side = xm - xf  # its sign, +1 for zero (scipy's np.sign(x) + (x == 0))
+                rat = tol1 * ((-1.0 if side < 0 else 1.0) if side == side else side)
+        else:
+            golden = True
+    if golden:
+        e = (a - xf) if xf >= xm else (b - xf)
+        rat = GOLDEN * e
+    state[RAT], state[E] = rat, e
+    sign = (-1.0 if rat < 0 else 1.0) if rat == rat else rat
+    return xf + sign * max(abs(rat), tol1)
+
+
+def fmin_accept(state: np.ndarray, x: float, fu: float, xatol: float, maxfun: int) -> bool:
+    """Take ``f(x) = fu``: update the bracket and the best points; True when ``maxfun``
+    evaluations are spent."""
+    a, b, xf, nfc, fulc = (
+        float(state[A]),
+        float(state[B]),
+        float(state[XF]),
+        float(state[NFC]),
+        float(state[FULC]),
+    )
+    fx, fnfc, ffulc = float(state[FX]), float(state[FNFC]), float(state[FFULC])
+    if fu <= fx:
+        if x >= xf:
+            a = xf
+        else:
+            b = xf
+        fulc, ffulc = nfc, fnfc
+        nfc, fnfc = xf, fx
+        xf, fx = x, fu
+    else:
+        if x < xf:
+            a = x
+        else:
+            b = x
+        if fu <= fnfc or nfc == xf:
+            fulc, ffulc = nfc, fnfc
+            nfc, fnfc = x, fu
+        elif fu <= ffulc or fulc == xf or fulc == nfc:  # noqa: SIM109 (NaN: == not "in")
+            fulc, ffulc = x, fu
+    state[A], state[B], state[XF], state[NFC], state[FULC] = a, b, xf, nfc, fulc
+    state[FX], state[FNFC], state[FFULC] = fx, fnfc, ffulc
+    state[NUM] += 1
+    state[XM] = 0.5 * (a + b)
+    state[TOL1] = SQRT_EPS * abs(xf) + xatol / 3.0
+    state[TOL2] = 2.0 * state[TOL1]
+    return state[NUM] >= maxfun

@@ -26,6 +26,7 @@ import math
 import numpy as np
 from numba import njit
 
+from sccli.core import brent
 from sccli.kernels.compiled.correct import bordered_newton
 from sccli.kernels.compiled.linear import evaluate_one
 
@@ -39,22 +40,10 @@ NU0, NU_CHORD, P_DET, S, NU, P, SLOPE = range(7)
 CAP = 2048
 #: Iterations of the bordered Newton corrector of a piece point (Curve.bordered_newton).
 BORDERED_ITERS = 30
-#: Brent's constants (:mod:`sccli.core.brent`).
-RTOL = 4 * 2.220446049250313e-16
-MAXITER = 100
-MAXFUN = 500
-_SQRT_EPS = math.sqrt(2.2e-16)
-_GOLDEN = 0.5 * (3.0 - math.sqrt(5.0))
+#: Brent's limits (scipy's defaults, :mod:`sccli.core.brent`).
+RTOL, MAXITER, MAXFUN = brent.RTOL, brent.MAXITER, brent.MAXFUN
 #: Status of a root search.
 FOUND, NO_CONVERGENCE = 0, 1
-
-
-@njit(cache=True, error_model="numpy")
-def _dot(a, b):
-    total = 0.0
-    for i in range(len(a)):
-        total += a[i] * b[i]
-    return total
 
 
 @njit(cache=True, error_model="numpy")
@@ -180,124 +169,43 @@ def value(par, model, test, tau, h, buf):
     return (f0 - 8 * f1 + 8 * f2 - f3) / (12 * h)
 
 
-@njit(cache=True, error_model="numpy")
-def _ratio(num, den):
-    """``num / den`` as C computes it (:func:`sccli.core.brent._ratio`)."""
-    if den == 0:
-        if num == 0:
-            return np.nan
-        return math.copysign(np.inf, num) * math.copysign(1.0, den)
-    return num / den
+#: Brent's methods, the steps of :mod:`sccli.core.brent` compiled (one source for both loops).
+_brent_start = njit(cache=True)(brent.brent_start)
+_brent_step = njit(cache=True, error_model="numpy")(brent.brent_step)
+_fmin_start = njit(cache=True)(brent.fmin_start)
+_fmin_first = njit(cache=True, error_model="numpy")(brent.fmin_first)
+_fmin_more = njit(cache=True)(brent.fmin_more)
+_fmin_propose = njit(cache=True, error_model="numpy")(brent.fmin_propose)
+_fmin_accept = njit(cache=True, error_model="numpy")(brent.fmin_accept)
 
 
 @njit(cache=True, error_model="numpy")
 def brentq(par, model, test, a, b, xtol, h, buf):
     """:func:`sccli.core.brent.brentq` of ``value(test)`` on ``[a, b]`` (signs checked by the
     caller): ``(root, status)``."""
-    xpre, xcur = a, b
-    fpre, fcur = value(par, model, test, xpre, h, buf), value(par, model, test, xcur, h, buf)
-    if fpre == 0:
-        return xpre, FOUND
-    if fcur == 0:
-        return xcur, FOUND
-    xblk = fblk = spre = scur = 0.0
+    fa, fb = value(par, model, test, a, h, buf), value(par, model, test, b, h, buf)
+    if fa == 0:
+        return a, FOUND
+    if fb == 0:
+        return b, FOUND
+    state = _brent_start(a, b, fa, fb)
     for _ in range(MAXITER):
-        if fpre != 0 and fcur != 0 and math.copysign(1.0, fpre) != math.copysign(1.0, fcur):
-            xblk, fblk = xpre, fpre
-            spre = scur = xcur - xpre
-        if abs(fblk) < abs(fcur):
-            xpre, xcur, xblk = xcur, xblk, xcur
-            fpre, fcur, fblk = fcur, fblk, fcur
-        delta = (xtol + RTOL * abs(xcur)) / 2
-        sbis = (xblk - xcur) / 2
-        if fcur == 0 or abs(sbis) < delta:
-            return xcur, FOUND
-        if abs(spre) > delta and abs(fcur) < abs(fpre):
-            if xpre == xblk:  # interpolate (secant)
-                stry = _ratio(-fcur * (xcur - xpre), fcur - fpre)
-            else:  # extrapolate (inverse quadratic)
-                dpre = (fpre - fcur) / (xpre - xcur)
-                dblk = (fblk - fcur) / (xblk - xcur)
-                stry = _ratio(-fcur * (fblk * dblk - fpre * dpre), dblk * dpre * (fblk - fpre))
-            if 2 * abs(stry) < min(abs(spre), 3 * abs(sbis) - delta):
-                spre, scur = scur, stry  # a good short step
-            else:
-                spre = scur = sbis
-        else:
-            spre = scur = sbis
-        xpre, fpre = xcur, fcur
-        xcur += scur if abs(scur) > delta else (delta if sbis > 0 else -delta)
-        fcur = value(par, model, test, xcur, h, buf)
-    return xcur, NO_CONVERGENCE
-
-
-@njit(cache=True, error_model="numpy")
-def _sign(x):
-    return x if x != x else (-1.0 if x < 0 else 1.0)
+        if _brent_step(state, xtol, RTOL):
+            return state[brent.XCUR], FOUND
+        state[brent.FCUR] = value(par, model, test, state[brent.XCUR], h, buf)
+    return state[brent.XCUR], NO_CONVERGENCE
 
 
 @njit(cache=True, error_model="numpy")
 def fminbound(par, model, test, lo, hi, xatol, buf):
     """:func:`sccli.core.brent.fminbound` of ``value(test)`` on ``[lo, hi]``: ``(x, f(x))``."""
-    a, b = lo, hi
-    fulc = a + _GOLDEN * (b - a)
-    nfc = xf = fulc
-    rat = e = 0.0
-    fx = value(par, model, test, xf, 0.0, buf)
-    num = 1
-    ffulc = fnfc = fx
-    xm = 0.5 * (a + b)
-    tol1 = _SQRT_EPS * abs(xf) + xatol / 3.0
-    tol2 = 2.0 * tol1
-    while abs(xf - xm) > tol2 - 0.5 * (b - a):
-        golden = True
-        if abs(e) > tol1:  # try a parabolic fit
-            golden = False
-            r = (xf - nfc) * (fx - ffulc)
-            q = (xf - fulc) * (fx - fnfc)
-            p = (xf - fulc) * q - (xf - nfc) * r
-            q = 2.0 * (q - r)
-            if q > 0.0:
-                p = -p
-            q = abs(q)
-            r, e = e, rat
-            if abs(p) < abs(0.5 * q * r) and q * (a - xf) < p < q * (b - xf):
-                rat = (p + 0.0) / q
-                x = xf + rat
-                if (x - a) < tol2 or (b - x) < tol2:
-                    rat = tol1 * _sign(xm - xf)
-            else:
-                golden = True
-        if golden:
-            e = (a - xf) if xf >= xm else (b - xf)
-            rat = _GOLDEN * e
-        x = xf + _sign(rat) * max(abs(rat), tol1)
-        fu = value(par, model, test, x, 0.0, buf)
-        num += 1
-        if fu <= fx:
-            if x >= xf:
-                a = xf
-            else:
-                b = xf
-            fulc, ffulc = nfc, fnfc
-            nfc, fnfc = xf, fx
-            xf, fx = x, fu
-        else:
-            if x < xf:
-                a = x
-            else:
-                b = x
-            if fu <= fnfc or nfc == xf:
-                fulc, ffulc = nfc, fnfc
-                nfc, fnfc = x, fu
-            elif fu <= ffulc or fulc == xf or fulc == nfc:  # noqa: SIM109 (NaN: == not "in")
-                fulc, ffulc = x, fu
-        xm = 0.5 * (a + b)
-        tol1 = _SQRT_EPS * abs(xf) + xatol / 3.0
-        tol2 = 2.0 * tol1
-        if num >= MAXFUN:
+    state = _fmin_start(lo, hi)
+    _fmin_first(state, value(par, model, test, state[brent.XF], 0.0, buf), xatol)
+    while _fmin_more(state):
+        x = _fmin_propose(state)
+        if _fmin_accept(state, x, value(par, model, test, x, 0.0, buf), xatol, MAXFUN):
             break
-    return xf, fx
+    return state[brent.XF], state[brent.FX]
 
 
 @njit(cache=True, error_model="numpy")
