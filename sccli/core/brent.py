@@ -9,7 +9,7 @@ imports, for two loops of 40 lines whose cost is in the function evaluations any
 ``tests/test_brent.py`` compares both with scipy's on many functions.
 
 Each method is written once, as steps on a state array (:func:`brent_step`,
-:func:`fmin_propose`, :func:`fmin_accept`) that leave the function evaluations to their caller:
+:func:`fmin_step`) that leave the function evaluations to their caller:
 :func:`brentq` and :func:`fminbound` drive them in Python, and the compiled location loops
 (:mod:`sccli.kernels.compiled.locate`) compile the same steps with numba and drive them there.
 The steps use only float arithmetic, ``abs``, ``min``, ``max`` and :mod:`math` (and call no
@@ -35,10 +35,10 @@ GOLDEN = 0.5 * (3.0 - math.sqrt(5.0))
 #: The state of :func:`brent_step`: the current and previous iterates, the other end of the
 #: bracket (block), their function values, and the previous two steps.
 XPRE, XCUR, XBLK, FPRE, FCUR, FBLK, SPRE, SCUR = range(8)
-#: The state of :func:`fmin_propose` / :func:`fmin_accept`: the bracket, the three best points
-#: (``xf`` best, ``nfc`` second, ``fulc`` third) and their values, the last two steps, the
-#: bracket's midpoint, the tolerances and the number of evaluations.
-A, B, XF, NFC, FULC, FX, FNFC, FFULC, RAT, E, XM, TOL1, TOL2, NUM = range(14)
+#: The state of :func:`fmin_step`: the bracket, the point to evaluate next, the three best
+#: points (``xf`` best, ``nfc`` second, ``fulc`` third) and their values, the last two steps
+#: and the number of evaluations.
+A, B, X, XF, NFC, FULC, FX, FNFC, FFULC, RAT, E, NUM = range(12)
 
 
 def brentq(
@@ -147,88 +147,36 @@ def fminbound(
     if not (math.isfinite(lo) and math.isfinite(hi)) or lo > hi:
         raise ValueError(f"bounds must be finite with lo <= hi, got [{lo!r}, {hi!r}]")
     state = fmin_start(float(lo), float(hi))
-    fmin_first(state, float(f(float(state[XF]))), xatol)
-    while fmin_more(state):
-        x = fmin_propose(state)
-        if fmin_accept(state, x, float(f(x)), xatol, maxfun):
-            break
+    while not fmin_step(state, float(f(float(state[X]))), xatol, maxfun):
+        pass
     return float(state[XF]), float(state[FX])
 
 
 def fmin_start(lo: float, hi: float) -> np.ndarray:
-    """The state of the bounded minimiser on ``[lo, hi]``; ``f`` is first wanted at
-    ``state[XF]`` (then :func:`fmin_first`)."""
-    state = np.zeros(14)
+    """The state of :func:`fmin_step` on ``[lo, hi]``; ``f`` is first wanted at ``state[X]``."""
+    state = np.zeros(12)
     state[A], state[B] = lo, hi
-    state[FULC] = state[NFC] = state[XF] = lo + GOLDEN * (hi - lo)
+    state[FULC] = state[NFC] = state[XF] = state[X] = lo + GOLDEN * (hi - lo)
     return state
 
 
-def fmin_first(state: np.ndarray, fx: float, xatol: float) -> None:
-    """Take ``f`` at the first point."""
-    state[FX] = state[FFULC] = state[FNFC] = fx
-    state[NUM] = 1
-    state[XM] = 0.5 * (state[A] + state[B])
-    state[TOL1] = SQRT_EPS * abs(state[XF]) + xatol / 3.0
-    state[TOL2] = 2.0 * state[TOL1]
-
-
-def fmin_more(state: np.ndarray) -> bool:
-    """The bracket is still wider than the tolerance."""
-    return abs(state[XF] - state[XM]) > state[TOL2] - 0.5 * (state[B] - state[A])
-
-
-def fmin_propose(state: np.ndarray) -> float:
-    """The next point to evaluate: a parabolic step where it is acceptable, else golden."""
-    a, b, xf, nfc, fulc = (
-        float(state[A]),
-        float(state[B]),
-        float(state[XF]),
-        float(state[NFC]),
-        float(state[FULC]),
+def fmin_step(state: np.ndarray, fu: float, xatol: float, maxfun: int) -> bool:
+    """Take ``fu = f(state[X])``, then propose the next point into ``state[X]``: a parabolic
+    step where it is acceptable, else golden section. True when the minimiser is done
+    (bracket within tolerance, or ``maxfun`` evaluations spent): the minimum is
+    ``state[XF]``, its value ``state[FX]``."""
+    a, b, x, xf = float(state[A]), float(state[B]), float(state[X]), float(state[XF])
+    nfc, fulc, fx = float(state[NFC]), float(state[FULC]), float(state[FX])
+    fnfc, ffulc, rat, e = (
+        float(state[FNFC]),
+        float(state[FFULC]),
+        float(state[RAT]),
+        float(state[E]),
     )
-    fx, fnfc, ffulc = float(state[FX]), float(state[FNFC]), float(state[FFULC])
-    rat, e, xm = float(state[RAT]), float(state[E]), float(state[XM])
-    tol1, tol2 = float(state[TOL1]), float(state[TOL2])
-    golden = True
-    if abs(e) > tol1:  # try a parabolic fit
-        golden = False
-        r = (xf - nfc) * (fx - ffulc)
-        q = (xf - fulc) * (fx - fnfc)
-        p = (xf - fulc) * q - (xf - nfc) * r
-        q = 2.0 * (q - r)
-        if q > 0.0:
-            p = -p
-        q = abs(q)
-        r, e = e, rat
-        if abs(p) < abs(0.5 * q * r) and q * (a - xf) < p < q * (b - xf):
-            rat = (p + 0.0) / q
-            x = xf + rat
-            if (x - a) < tol2 or (b - x) < tol2:
-                side = xm - xf  # its sign, +1 for zero (scipy's np.sign(x) + (x == 0))
-                rat = tol1 * ((-1.0 if side < 0 else 1.0) if side == side else side)
-        else:
-            golden = True
-    if golden:
-        e = (a - xf) if xf >= xm else (b - xf)
-        rat = GOLDEN * e
-    state[RAT], state[E] = rat, e
-    sign = (-1.0 if rat < 0 else 1.0) if rat == rat else rat
-    return xf + sign * max(abs(rat), tol1)
-
-
-def fmin_accept(state: np.ndarray, x: float, fu: float, xatol: float, maxfun: int) -> bool:
-    """Take ``f(x) = fu``: update the bracket and the best points; True when ``maxfun``
-    evaluations are spent."""
-    a, b, xf, nfc, fulc = (
-        float(state[A]),
-        float(state[B]),
-        float(state[XF]),
-        float(state[NFC]),
-        float(state[FULC]),
-    )
-    fx, fnfc, ffulc = float(state[FX]), float(state[FNFC]), float(state[FFULC])
-    if fu <= fx:
+    num = int(state[NUM]) + 1
+    if num == 1:  # the first point
+        fx = ffulc = fnfc = fu
+    elif fu <= fx:
         if x >= xf:
             a = xf
         else:
@@ -246,10 +194,36 @@ def fmin_accept(state: np.ndarray, x: float, fu: float, xatol: float, maxfun: in
             nfc, fnfc = x, fu
         elif fu <= ffulc or fulc == xf or fulc == nfc:  # noqa: SIM109 (NaN: == not "in")
             fulc, ffulc = x, fu
-    state[A], state[B], state[XF], state[NFC], state[FULC] = a, b, xf, nfc, fulc
-    state[FX], state[FNFC], state[FFULC] = fx, fnfc, ffulc
-    state[NUM] += 1
-    state[XM] = 0.5 * (a + b)
-    state[TOL1] = SQRT_EPS * abs(xf) + xatol / 3.0
-    state[TOL2] = 2.0 * state[TOL1]
-    return state[NUM] >= maxfun
+    xm = 0.5 * (a + b)
+    tol1 = SQRT_EPS * abs(xf) + xatol / 3.0
+    tol2 = 2.0 * tol1
+    done = (num > 1 and num >= maxfun) or not abs(xf - xm) > tol2 - 0.5 * (b - a)
+    if not done:
+        golden = True
+        if abs(e) > tol1:  # try a parabolic fit
+            golden = False
+            r = (xf - nfc) * (fx - ffulc)
+            q = (xf - fulc) * (fx - fnfc)
+            p = (xf - fulc) * q - (xf - nfc) * r
+            q = 2.0 * (q - r)
+            if q > 0.0:
+                p = -p
+            q = abs(q)
+            r, e = e, rat
+            if abs(p) < abs(0.5 * q * r) and q * (a - xf) < p < q * (b - xf):
+                rat = (p + 0.0) / q
+                x = xf + rat
+                if (x - a) < tol2 or (b - x) < tol2:
+                    side = xm - xf  # its sign, +1 for zero (scipy's np.sign(x) + (x == 0))
+                    rat = tol1 * ((-1.0 if side < 0 else 1.0) if side == side else side)
+            else:
+                golden = True
+        if golden:
+            e = (a - xf) if xf >= xm else (b - xf)
+            rat = GOLDEN * e
+        sign = (-1.0 if rat < 0 else 1.0) if rat == rat else rat
+        x = xf + sign * max(abs(rat), tol1)
+    state[A], state[B], state[X], state[XF], state[NFC], state[FULC] = a, b, x, xf, nfc, fulc
+    state[FX], state[FNFC], state[FFULC], state[RAT], state[E] = fx, fnfc, ffulc, rat, e
+    state[NUM] = num
+    return done

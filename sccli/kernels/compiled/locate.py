@@ -173,10 +173,7 @@ def value(par, model, test, tau, h, buf):
 _brent_start = njit(cache=True)(brent.brent_start)
 _brent_step = njit(cache=True, error_model="numpy")(brent.brent_step)
 _fmin_start = njit(cache=True)(brent.fmin_start)
-_fmin_first = njit(cache=True, error_model="numpy")(brent.fmin_first)
-_fmin_more = njit(cache=True)(brent.fmin_more)
-_fmin_propose = njit(cache=True, error_model="numpy")(brent.fmin_propose)
-_fmin_accept = njit(cache=True, error_model="numpy")(brent.fmin_accept)
+_fmin_step = njit(cache=True, error_model="numpy")(brent.fmin_step)
 
 
 @njit(cache=True, error_model="numpy")
@@ -200,11 +197,8 @@ def brentq(par, model, test, a, b, xtol, h, buf):
 def fminbound(par, model, test, lo, hi, xatol, buf):
     """:func:`sccli.core.brent.fminbound` of ``value(test)`` on ``[lo, hi]``: ``(x, f(x))``."""
     state = _fmin_start(lo, hi)
-    _fmin_first(state, value(par, model, test, state[brent.XF], 0.0, buf), xatol)
-    while _fmin_more(state):
-        x = _fmin_propose(state)
-        if _fmin_accept(state, x, value(par, model, test, x, 0.0, buf), xatol, MAXFUN):
-            break
+    while not _fmin_step(state, value(par, model, test, state[brent.X], 0.0, buf), xatol, MAXFUN):
+        pass
     return state[brent.XF], state[brent.FX]
 
 
