@@ -63,11 +63,16 @@ class Return:
 
 def wrapped(dq: np.ndarray, periods: np.ndarray | None) -> np.ndarray:
     """Differences ``dq`` (shape ``(..., n+1)``) with each periodic coordinate taken modulo
-    its period into ``[-P/2, P/2)`` (column by column: no copies by a boolean index)."""
+    its period into ``[-P/2, P/2)``."""
     if periods is None:
         return dq
+    return _wrap(np.array(dq, dtype=float), periods)
+
+
+def _wrap(out: np.ndarray, periods) -> np.ndarray:
+    """:func:`wrapped` in place on the float array ``out``, column by column (no copies by a
+    boolean index; whole rows with a mask were 3x slower)."""
     per = np.asarray(periods, dtype=float)
-    out = np.array(dq, dtype=float)
     for j in np.flatnonzero(np.isfinite(per)):
         column = out[..., j]
         column -= per[j] * np.round(column / per[j])
@@ -144,14 +149,17 @@ class RunStats:
         self.max_sdot = _max(self.max_sdot, np.abs(qdot[:, 0]))
         after = np.flatnonzero(t >= self.transient)
         if len(after):
+            if after[-1] - after[0] + 1 == len(after):  # sorted times: a slice, no copies
+                after = slice(int(after[0]), int(after[-1]) + 1)
             self.max_after = _max(self.max_after, norm[after])
             if self.t_after is None:
-                self.t_after = float(t[after[0]])
+                self.t_after = float(t[after][0])
             self._returns(t[after], q[after])
 
     def _returns(self, t: np.ndarray, q: np.ndarray) -> None:
         """Interior local minima of the distance to the start (after the transient)."""
-        dist = row_norms(wrapped(q - self.q_first, self.periods))
+        dq = q - self.q_first  # a new array: wrapped in place
+        dist = row_norms(dq if self.periods is None else _wrap(dq, self.periods))
         t, dist = np.concatenate([self.tail[0], t]), np.concatenate([self.tail[1], dist])
         inner = np.flatnonzero((dist[1:-1] < dist[:-2]) & (dist[1:-1] <= dist[2:])) + 1
         if len(inner):
