@@ -116,8 +116,11 @@ def rows(quick: bool = False, before: str | None = None, long_only: bool = False
     if before is not None:
         byte_compile(Path(before))
     out = Path(tempfile.mkdtemp(prefix="sccli-bench-"))
-    result = [] if long_only else short_rows(runs, before, out)
-    return result + long_rows(quick, before, out)
+    try:
+        result = [] if long_only else short_rows(runs, before, out)
+        return result + long_rows(quick, before, out)
+    finally:  # the long runs leave hundreds of MB of trajectories
+        shutil.rmtree(out, ignore_errors=True)
 
 
 def short_rows(runs: int, before: str | None, out: Path) -> list[dict]:
