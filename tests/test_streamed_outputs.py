@@ -4,6 +4,7 @@ must be held in memory are refused up front with an estimate."""
 
 from __future__ import annotations
 
+import importlib
 import io
 import json
 import tracemalloc
@@ -195,6 +196,10 @@ def test_runs_held_in_memory_are_refused_with_an_estimate(tmp_path, args, monkey
     def must_not_run(*a, **k):
         raise AssertionError("the run started")
 
+    # compare binds track when it is first imported: imported here, before track is patched,
+    # it binds the real one, which the patch of compare.track then restores (imported by
+    # the patch itself, it would keep the stand-in for every later test)
+    importlib.import_module("sccli.motion.compare")
     for name in ("track.track", "track.track_stream", "compare.track"):
         monkeypatch.setattr(f"sccli.motion.{name}", must_not_run)
     out = {"track": [str(tmp_path)], "animate": [str(tmp_path / "a.gif")]}.get(args[0])
