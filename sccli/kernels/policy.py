@@ -18,9 +18,9 @@ ENV = "SCCLI_KERNELS"
 #: 0.9 s of estimated numpy RK4 time; the paper's one-shot 14 s run stays on numpy.
 LOAD_COST = 0.9
 #: The same with an empty cache: compiling every kernel once (classify's stepper and location
-#: loops 65 s, track's 7.5 s: a quiet 2-core machine, 19:32 UTC 2026-12-16); later processes
+#: loops 47 s, track's 8 s: a quiet 2-core machine, 19:48 UTC 2026-12-16); later processes
 #: load the cache.
-COMPILE_COST = 75.0
+COMPILE_COST = 55.0
 #: The modules of :mod:`sccli.kernels.compiled` whose functions numba caches for the
 #: kernels' choice (the CSV formatter, ``text``, is judged on its own by
 #: :mod:`sccli.report.trajectory`: a run that writes npz never compiles it).

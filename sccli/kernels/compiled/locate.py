@@ -34,6 +34,8 @@ CURVE, HERMITE = 0, 1
 #: Test functions: ``nu_0``, ``nu_u . chord`` (piece 0's normal), ``p_det``, the ``s``,
 #: ``nu`` and ``p`` measures, and the slope of ``p_det`` (fourth-order central differences).
 NU0, NU_CHORD, P_DET, S, NU, P, SLOPE = range(7)
+#: The points of :data:`SLOPE`'s fourth-order central difference, in steps ``h``.
+STEPS = (-2.0, -1.0, 1.0, 2.0)
 #: Points a piece keeps (Python's cache keeps all): more than the locations on one piece can
 #: ask for (three bounded minimisations of at most 500 points, a touch refinement of at most
 #: 400, a root of at most 102).
@@ -46,7 +48,7 @@ RTOL, MAXITER, MAXFUN = brent.RTOL, brent.MAXITER, brent.MAXFUN
 FOUND, NO_CONVERGENCE = 0, 1
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _piece_point(par, model, j, lam):
     """Piece ``j``'s curve point at ``lam`` (:meth:`sccli.curve.trace.Piece.point`)."""
     geo, aux, seen_lam, seen_x, seen_n, cscale = par[2], par[3], par[4], par[5], par[6], par[7]
@@ -96,7 +98,7 @@ def _piece_point(par, model, j, lam):
     return x
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _hermite_point(par, tau):
     """The Hermite interpolant of the samples at ``tau`` (:func:`hermite_value`)."""
     geo, t = par[2], par[3]
@@ -119,14 +121,15 @@ def point(par, model, tau):
     """The parametrisation's point at ``tau``."""
     if par[0] == HERMITE:
         return _hermite_point(par, tau)
-    if par[1] == 2:
-        return (
-            _piece_point(par, model, 0, 1.0 + tau) if tau < 0 else _piece_point(par, model, 1, tau)
-        )
-    return _piece_point(par, model, 0, tau)
+    j, lam = 0, tau  # one piece, or the first (tau < 0) or second of two
+    if par[1] == 2 and tau >= 0:
+        j = 1
+    elif par[1] == 2:
+        lam = 1.0 + tau
+    return _piece_point(par, model, j, lam)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _evaluate(par, model, tau, buf):
     """:func:`evaluate_one` at the point ``tau`` into ``buf``."""
     x = point(par, model, tau)
@@ -138,7 +141,7 @@ def _evaluate(par, model, tau, buf):
     evaluate_one(chains, u, x, tangent, w, scale, buf)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _plain(par, model, test, tau, buf):
     """A test function other than :data:`SLOPE` at ``tau``."""
     _evaluate(par, model, tau, buf)
@@ -162,11 +165,10 @@ def value(par, model, test, tau, h, buf):
     as :func:`sccli.core.locate.Param.touch` takes it)."""
     if test != SLOPE:
         return _plain(par, model, test, tau, buf)
-    f0 = _plain(par, model, P_DET, tau + -2.0 * h, buf)
-    f1 = _plain(par, model, P_DET, tau + -1.0 * h, buf)
-    f2 = _plain(par, model, P_DET, tau + 1.0 * h, buf)
-    f3 = _plain(par, model, P_DET, tau + 2.0 * h, buf)
-    return (f0 - 8 * f1 + 8 * f2 - f3) / (12 * h)
+    f = np.empty(4)
+    for k in range(4):  # one call site: _plain is inlined where it is called
+        f[k] = _plain(par, model, P_DET, tau + STEPS[k] * h, buf)
+    return (f[0] - 8 * f[1] + 8 * f[2] - f[3]) / (12 * h)
 
 
 #: Brent's methods, the steps of :mod:`sccli.core.brent` compiled (one source for both loops).
@@ -202,7 +204,7 @@ def fminbound(par, model, test, lo, hi, xatol, buf):
     return state[brent.XF], state[brent.FX]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _buffer(model):
     """Scratch for :func:`evaluate_one` of the model's points."""
     n, dof = model[0].shape[0], len(model[2])

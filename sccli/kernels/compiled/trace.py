@@ -27,7 +27,7 @@ ACCEPTED, CORRECTOR, SHARP, COLLAPSED = 0, 1, 2, 3
 LOUD, FAILED, BUDGET = 0, 1, 2
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _dot(a, b):
     total = 0.0
     for i in range(len(a)):
@@ -35,7 +35,7 @@ def _dot(a, b):
     return total
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def orient(model, cscale, u, previous, buf, tangent):
     """:meth:`sccli.curve.trace.Curve.sample` at scaled ``u``: ``buf`` and the unit tangent
     oriented along ``previous`` into ``tangent``; returns ``sigma``."""
@@ -57,7 +57,7 @@ def orient(model, cscale, u, previous, buf, tangent):
     return sigma
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _off(eta, limit):
     """``max |eta| > limit`` as numpy's (a NaN makes the maximum NaN: not off)."""
     off = False
@@ -68,7 +68,7 @@ def _off(eta, limit):
     return off
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def advance(model, cscale, consts, pu, pt, pnu, parc, h, bend, u_out, t_out, buf):
     """One accepted step from the sample ``pu, pt`` (``pnu``: its ``nu`` measure, ``parc``:
     its arc length), :meth:`sccli.curve.trace.Stepper.advance` step for step, into
@@ -127,14 +127,14 @@ def advance(model, cscale, consts, pu, pt, pnu, parc, h, bend, u_out, t_out, buf
     return (reason if reason != ACCEPTED else COLLAPSED), 0, parc, h
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _candidate(va, vm, vb, near_tol):
     """:func:`sccli.core.locate.candidates` on three values."""
     da, db = va - vm, vb - vm
     return vm < va and vm <= vb and vm - (db if db > da else da) < near_tol
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _loud(rec, r, before, n, near_tol, stops):
     """Which tests of classify can fire on the step from row ``r - 1`` to row ``r``: a sum of
     :data:`~sccli.curve.trace.SIGNS` ... :data:`~sccli.curve.trace.BOUNDS` (0: a quiet step).
