@@ -143,8 +143,9 @@ def rk4(chains, u, gain, prof, normalize, lo, hi, h, k0, buf):
 
     Each stage evaluates the SC field ``f(t, y)``: :data:`DOMAIN` on a non-finite ``y``, else
     :func:`point` and :func:`rate` with ``b = profile(t)``. The four stages are written out
-    here, not through a helper that calls ``point`` and ``rate``: numba's inlining of such a
-    helper (three levels deep) made the loop about twice as slow, the same bits.
+    here, not through a helper that calls ``point`` and ``rate``: the same bits, but the
+    five-bar loop took 6.6 ms with one stage helper inlined and 8.0 ms with it called,
+    against 4.0 ms written out (numba inlines ``point`` and ``rate`` a level deeper).
 
     Returns ``(j, code)``: the steps taken and why the run ended (:data:`OK` when all were
     taken; :data:`STOPPED`: ``s`` outside ``[lo, hi]`` at the start of step ``k0 + j``).
