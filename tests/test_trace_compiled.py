@@ -39,13 +39,17 @@ def same(a, b):
 
 @pytest.mark.parametrize("name", sorted(set(known_scenarios()) | set(TRANSLATING)))
 def test_classify_with_quiet_steps_is_classify_without(name, monkeypatch):
+    """Covered scenarios: the compiled quiet steps against Python's steps. The others (a
+    turning or curved path): ``compiled=True`` falls back to the numpy classify."""
     s = scenario(name) if name in TRANSLATING else load_scenario(name)
-    if model(s.mechanism, s.path) is None:
-        pytest.skip("the kernels do not cover this mechanism and path")
     st = Settings(**s.classify_options)
     fast = classify(s.mechanism, s.path, s.q0, st, compiled=True)
-    monkeypatch.setattr(CompiledCurve, "quiet", python_steps)
-    slow = classify(s.mechanism, s.path, s.q0, st, compiled=True)
+    if model(s.mechanism, s.path) is None:  # not covered (a turning or curved path): numpy
+        assert for_curve(Curve(s.mechanism, s.path, s.q0)) is None
+        slow = classify(s.mechanism, s.path, s.q0, st, compiled=False)
+    else:
+        monkeypatch.setattr(CompiledCurve, "quiet", python_steps)
+        slow = classify(s.mechanism, s.path, s.q0, st, compiled=True)
     assert (fast.status, fast.message) == (slow.status, slow.message)
     assert [e.label for e in fast.events] == [e.label for e in slow.events]
     for a, b in zip(fast.events, slow.events, strict=True):
