@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from sccli.core import locate
+from sccli.core.brent import MAXITER
 
 #: Test functions by name (:meth:`sccli.core.locate.Param.value` and the measures).
 TESTS = {"nu0": 0, "nu_chord": 1, "p_det": 2, "s": 3, "nu": 4, "p": 5}
@@ -67,7 +68,7 @@ class CompiledParam:
 
 def _checked(tau: float, status: int) -> float:
     if status:  # as sccli.core.brent.brentq
-        raise RuntimeError(f"brentq: no convergence after 100 iterations (x = {tau!r})")
+        raise RuntimeError(f"brentq: no convergence after {MAXITER} iterations (x = {tau!r})")
     return float(tau)
 
 

@@ -81,15 +81,16 @@ class CompiledCurve:
         rec = (np.empty((rows, n1)), np.empty((rows, n1)), np.empty(rows), np.empty(rows),
                np.empty((rows, size)))  # fmt: skip
         before = min(len(samples), 2)
-        for row, a in zip((1, 0), samples[::-1][:before], strict=False):
-            _load(rec, row, a, n)
+        _load(rec, 1, samples[-1], n)
+        if before > 1:
+            _load(rec, 0, samples[-2], n)
         consts = (
             stepper.h_max, stepper.h_min, float(stepper.arc_sign), stepper.cos_max,
             stepper.cos_far, c.length, c.xtol, c.eta_tol, float(MAX_NEWTON), NEAR_B,
             MAX_ANGLE, FAR_ANGLE,
         )  # fmt: skip
-        stops = (left, float(s_lo), float(s_hi), float(max_arc), first.u, first.tangent,
-                 periods, float(c.scale[0]))  # fmt: skip
+        stops = (left, float(s_lo), float(s_hi), float(max_arc), first.u, periods,
+                 float(c.scale[0]))  # fmt: skip
         bend = np.array(stepper.bend, dtype=float)
         count, how, reason, h, left, why = loops.run(
             model_arrays(m), c.scale, consts, rec, before, stepper.h, bend, u0, stops,

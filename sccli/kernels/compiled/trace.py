@@ -139,7 +139,7 @@ def _loud(rec, r, before, n, near_tol, stops):
     """Which tests of classify can fire on the step from row ``r - 1`` to row ``r``: a sum of
     :data:`~sccli.curve.trace.SIGNS` ... :data:`~sccli.curve.trace.BOUNDS` (0: a quiet step).
 
-    ``stops = (left, s_lo, s_hi, max_arc, first_u, first_t, periods, cscale0)``.
+    ``stops = (left, s_lo, s_hi, max_arc, first_u, periods, cscale0)``.
     """
     U, T, SIG, ARC, B = rec
     a, b = r - 1, r
@@ -151,7 +151,7 @@ def _loud(rec, r, before, n, near_tol, stops):
             j = 6 * n + 1 + k
             if _candidate(B[a - 1, j], B[a, j], B[b, j], near_tol):
                 why |= MINIMA
-    left, s_lo, s_hi, max_arc, first_u, first_t, periods, cscale0 = stops
+    left, s_lo, s_hi, max_arc, first_u, periods, cscale0 = stops
     s_b = U[b, 0] / cscale0
     if not s_lo <= s_b <= s_hi or abs(ARC[b]) >= max_arc:
         why |= BOUNDS
@@ -189,7 +189,7 @@ def run(model, cscale, consts, rec, before, h, bend, u0, stops, near_tol, budget
         if reason != ACCEPTED:
             return r - 2, FAILED, reason, h, left, 0
         SIG[r], ARC[r] = sigma, arc
-        here = (left, stops[1], stops[2], stops[3], stops[4], stops[5], stops[6], stops[7])
+        here = (left, stops[1], stops[2], stops[3], stops[4], stops[5], stops[6])
         why = _loud(rec, r, before, n, near_tol, here)
         if why:
             return r - 1, LOUD, ACCEPTED, h, left, why
