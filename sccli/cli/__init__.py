@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import gc
+import os
 import signal
 import warnings
 from typing import Annotated
@@ -70,7 +71,21 @@ def _root(
     """Singularities of parallel robots along a path (see the app's help)."""
 
 
+#: Environment defaults of a ``scp`` process (a user's own setting wins). The commands'
+#: matrices are small (at most 7 x 7, batched over samples), on which OpenBLAS's worker
+#: threads (numpy's BLAS and LAPACK; one per core, started as numpy loads) only spin beside
+#: the one thread doing the work: on the 2-core machine `scp classify five_bar_paper` took
+#: 0.28 s wall and 0.33 s CPU with them, 0.23 s and 0.22 s without. Dask's worker processes
+#: (`scp sweep`) inherit it, one BLAS thread per worker.
+ENVIRONMENT = {"OPENBLAS_NUM_THREADS": "1"}
+
+
 def main() -> None:
+    for name, value in ENVIRONMENT.items():
+        os.environ.setdefault(name, value)
+    # No cycle scans while the command's modules load (a few hundred thousand objects, none
+    # garbage): the command's loader (sccli.cli.lazy.load) freezes them and turns them back on
+    gc.disable()
     # A SIGTERM (a CI timeout, `timeout`, kill) unwinds like Ctrl-C, so temporary output
     # files are removed instead of being left behind.
     signal.signal(signal.SIGTERM, _terminate)
@@ -84,6 +99,7 @@ def main() -> None:
         # imported packages, mostly) is not scanned for reference cycles once more as the
         # interpreter exits (0.03 s of a 0.4 s `scp track`). Cycles made later are collected.
         gc.freeze()
+        gc.enable()
 
 
 def _terminate(signum, frame):

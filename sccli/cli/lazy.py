@@ -8,6 +8,7 @@ importing it; running a command (or asking for its ``--help``) imports only its 
 from __future__ import annotations
 
 import ast
+import gc
 import importlib
 import importlib.util
 from collections.abc import Mapping, MutableMapping
@@ -35,6 +36,9 @@ def load(name: str, target: str, settings: dict, options=None):
     single = typer.Typer(**{**settings, "add_completion": False})
     extra = {} if options is None else options(name, docstring(target))
     single.command(name, **extra)(getattr(importlib.import_module(module), function))
+    if not gc.isenabled():  # (sccli.cli.main turned it off for the imports)
+        gc.freeze()
+        gc.enable()
     return typer.main.get_command(single)
 
 
