@@ -21,6 +21,7 @@ from rich.text import Text
 
 from sccli.core.text import vector
 from sccli.motion.samples import ARRAYS
+from sccli.report import fifteen
 from sccli.report.files import Background, Staged, to_json, write_set
 from sccli.report.tables import Column, Sheet, display_name, num
 
@@ -39,14 +40,16 @@ def csv_columns(n: int) -> list[str]:
     )
 
 
-#: Seconds of Python's ``"%.15g" % x`` per value (0.4 us on the quiet 2-core machine).
-PYTHON_FORMAT = 0.4e-6
+#: Seconds of the numpy formatter (:mod:`sccli.report.fifteen`) per value (0.13 us on the
+#: 2-core machine, 13 columns; Python's own ``"%.15g" % x`` takes 0.33-0.4 us).
+NUMPY_FORMAT = 0.13e-6
 #: Seconds the compiled formatter (:mod:`sccli.kernels.compiled.text`) costs before its
 #: first row, from numba's cache: 0.02-0.03 s in a process whose compiled kernels have run
 #: (numba and LLVM started), 0.6-0.8 s in one that has not loaded numba (its import and
 #: LLVM's start). Measured as whole processes formatting 13 columns (18:22 UTC, load 3):
-#: Python against compiled, 50,000 rows 0.36 / 1.00 s, 100,000 rows 0.75 / 0.82 s,
-#: 150,000 rows 1.15 / 0.94 s: a fresh process breaks even near 1.5 million values.
+#: Python's ``%`` against compiled, 50,000 rows 0.36 / 1.00 s, 100,000 rows 0.75 / 0.82 s,
+#: 150,000 rows 1.15 / 0.94 s: a fresh process broke even near 1.5 million values; against
+#: the numpy formatter, three times faster than Python's, near 5 million.
 TEXT_LOADED, TEXT_LOAD = 0.03, 0.7
 #: The same when the formatter is not cached yet (compiled once per install: 2-3 s).
 TEXT_COMPILE = 3.0
@@ -63,7 +66,7 @@ def compiled_text(values: int) -> bool:
         return False
     if mode == "numba":
         return True
-    python = values * PYTHON_FORMAT
+    python = values * NUMPY_FORMAT
     if python <= TEXT_LOADED:  # below the least it costs: no need to look at the cache
         return False
     cost = TEXT_LOADED if policy.loaded() else TEXT_LOAD
@@ -78,7 +81,8 @@ class CsvTrajectory:
     ``%.15g``, into a :class:`~sccli.report.files.Staged` file that :func:`write_track`
     renames with ``summary.json``.
 
-    The rows are Python's ``"%.15g" % x``, or the same bytes from the compiled formatter
+    The rows are Python's ``"%.15g" % x`` from the numpy formatter
+    (:func:`sccli.report.fifteen.csv_pieces`), or the same bytes from the compiled formatter
     (:func:`sccli.kernels.compiled.text.csv_pieces`) once the values expected (``rows``,
     the run's samples if known, or those written so far) pay for it (:func:`compiled_text`);
     that formatter runs in a :class:`~sccli.report.files.Background` thread, beside the run.
@@ -89,7 +93,6 @@ class CsvTrajectory:
     def __init__(self, folder: Path, n: int, extra=(), rows: int = 0):
         self.columns = csv_columns(n) + list(extra)
         self.file = Staged(Path(folder) / self.name, binary=True)
-        self.row = ",".join(["%.15g"] * len(self.columns)) + "\n"
         self.rows, self.written = rows, 0
         self.pieces = self.background = None  # the compiled formatter, once it pays
         try:
@@ -110,7 +113,8 @@ class CsvTrajectory:
 
             self.pieces, self.background = csv_pieces, Background(self.file, depth=1)
         if self.background is None:
-            self.file.write(((self.row * len(data)) % tuple(data.ravel().tolist())).encode())
+            for piece in fifteen.csv_pieces(data):
+                self.file.write(piece)
         else:
             self.background.submit(partial(self.pieces, data))
 
