@@ -103,14 +103,13 @@ def test_blocks_longer_than_one_and_empty_blocks():
         fifteen.csv_rows(np.ones(3))
 
 
-def test_eight_digits_and_bit_lengths_agree_with_python_integers():
+def test_eight_digits_and_their_trailing_zeros_agree_with_python_integers():
     n = np.concatenate([RNG.integers(0, 10**8, 100_000), [0, 1, 9, 10, 99_999_999, 10**7]])
     words = fifteen.ascii8(n.astype(np.uint64)) + fifteen.ASCII_ZEROS
     assert words.tobytes() == "".join(f"{k:08d}" for k in n.tolist()).encode()
-    twos = np.uint64(1) << np.arange(64, dtype=np.uint64)
-    w = np.concatenate([RNG.integers(0, 2**64, 100_000, dtype=np.uint64, endpoint=False),
-                        twos, twos - np.uint64(1)])  # fmt: skip
-    assert fifteen._bit_length(w).tolist() == [k.bit_length() for k in w.tolist()]
+    text = [f"{k:08d}" for k in n.tolist()]
+    zeros = fifteen._top_zero_bytes(fifteen.ascii8(n.astype(np.uint64)))
+    assert zeros.tolist() == [len(t) - len(t.rstrip("0")) for t in text]
 
 
 def test_the_writer_of_a_built_in_run_gives_pythons_bytes(tmp_path, monkeypatch):

@@ -134,11 +134,11 @@ def ascii8(n: np.ndarray) -> np.ndarray:
     return q | ((v - q * np.uint64(10)) << np.uint64(8))
 
 
-def _bit_length(w: np.ndarray) -> np.ndarray:
-    """Bits of each uint64 (0 for 0), exact: the halves' ``frexp`` exponents."""
-    high = (w >> np.uint64(32)).astype(np.float64)
-    low = (w & np.uint64(0xFFFFFFFF)).astype(np.float64)
-    return np.where(high > 0, 32 + np.frexp(high)[1], np.frexp(low)[1])
+def _top_zero_bytes(w: np.ndarray) -> np.ndarray:
+    """Zero bytes atop each word of digits (bytes 0..9; 8 for 0): from the ``frexp``
+    exponent of the word as a double, whose rounding up cannot reach the next byte (the
+    top byte is at most 9, far below 256)."""
+    return (64 - np.frexp(w.astype(np.float64))[1]) // 8
 
 
 def _masks(start: int, stop: int) -> tuple[int, int]:
@@ -147,12 +147,12 @@ def _masks(start: int, stop: int) -> tuple[int, int]:
     return bits & (2**64 - 1), bits >> 64
 
 
-#: Masks of the digit bytes (1..15 of the two digit words) a slot keeps: the integer part's
-#: ``INTEGER[lead]`` (bytes ``1..lead``) and the fraction's ``FRACTION[lead, sig]`` (bytes
-#: ``lead + 1..sig``), shapes ``(16, 2)`` and ``(16, 16, 2)``.
-INTEGER = np.array([_masks(1, lead + 1) for lead in range(16)], dtype=np.uint64)
-FRACTION = np.array([[_masks(lead + 1, sig + 1) for sig in range(16)] for lead in range(16)],
-                    dtype=np.uint64)  # fmt: skip
+#: Masks of the digit bytes (1..15 of the two digit words) a slot keeps, one table per word:
+#: the integer part's ``INTEGER[w][lead]`` (bytes ``1..lead``) and the fraction's
+#: ``FRACTION[w][16 * lead + sig]`` (bytes ``lead + 1..sig``).
+INTEGER = np.array([_masks(1, lead + 1) for lead in range(16)], dtype=np.uint64).T.copy()
+FRACTION = np.array([_masks(lead + 1, sig + 1) for lead in range(16) for sig in range(16)],
+                    dtype=np.uint64).T.copy()  # fmt: skip
 
 
 #: Rows formatted at a time: the temporaries of a block stay in the cache (8192 rows of 13
@@ -187,9 +187,9 @@ def _block(data: np.ndarray) -> bytes:
     # digits 0..14 at bytes 1..15 of two words (byte 0: the leading zero of n // 10**8)
     words = ascii8(n // EIGHT), ascii8(n % EIGHT)
     # significant digits: 15 less the trailing zeros (zero bytes atop the second word)
-    tail = np.where(words[1] > 0, (64 - _bit_length(words[1])) // 8,
-                    8 + (64 - _bit_length(words[0])) // 8)  # fmt: skip
-    sig = DIGITS - tail.astype(np.intp)
+    tail = _top_zero_bytes(words[1])
+    tail = np.where(tail < 8, tail, 8 + _top_zero_bytes(words[0]))
+    sig = DIGITS - tail
     fixed = (x >= -4) & (x < DIGITS)
     small = fixed & (x < 0)  # 0.000ddd
     lead = np.where(fixed, np.maximum(x + 1, 0), 1)  # integer digits: ddd.ddd, 0.ddd, d.ddde+X
@@ -202,11 +202,11 @@ def _block(data: np.ndarray) -> bytes:
     out = np.empty((len(v), WORDS), dtype=np.uint64)
     out[:, 0] = PREFIX[prefix] | (np.signbit(v) * MINUS)
     point = (sig > lead) & ~small
-    keep = INTEGER[lead], FRACTION[lead, np.maximum(sig, 0)]
+    pair = 16 * lead + sig
     for w in (0, 1):
         text = words[w] + ASCII_ZEROS
-        out[:, 1 + w] = text & keep[0][:, w]
-        out[:, 3 + w] = text & keep[1][:, w]
+        out[:, 1 + w] = text & INTEGER[w].take(lead)
+        out[:, 3 + w] = text & FRACTION[w].take(pair)
     out[:, 3] |= point * POINT  # (byte 0 of the fraction's digits: never a digit)
     out[:, 5] = EXPONENT[exponent] | COMMA
     out.reshape(data.shape + (WORDS,))[:, -1, 5] ^= COMMA ^ NEWLINE
