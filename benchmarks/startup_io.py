@@ -1,11 +1,12 @@
 """Issue 12, start-up and long runs: the whole-process rows of the targets table.
 
-Every figure is the median wall time of fresh ``python -m sccli ...`` processes (the ``scp``
-entry point does the same imports) on byte-compiled sources (:func:`byte_compile`), with the
-peak resident memory of the long runs (from ``wait4``). ``--before DIR`` also runs each
-command with ``PYTHONPATH=DIR`` (a checkout of the code before the change, e.g. ``git archive
-main | tar -x -C DIR``), so before and after are measured side by side in one run on this
-shared, noisy machine (the two alternate).
+Every figure is the median wall time of fresh ``python -m sccli ...`` processes on
+byte-compiled sources (:func:`byte_compile`), with the peak resident memory of the long runs
+(from ``wait4``); the track row also runs the installed ``scp`` console script (the command a
+user types: :func:`console_script`), interleaved with ``python -m sccli``. ``--before DIR``
+also runs each command with ``PYTHONPATH=DIR`` (a checkout of the code before the change,
+e.g. ``git archive main | tar -x -C DIR``), so before and after are measured side by side in
+one run on this shared, noisy machine (the two alternate).
 
     python benchmarks/startup_io.py [--quick] [--long] [--before DIR]
 
@@ -42,8 +43,21 @@ np.savetxt(sys.argv[1], q, fmt="%.15g", delimiter=",")
 """
 
 
+#: Stands for the ``scp`` console script as the first of a process's ``args``.
+SCRIPT = "<scp>"
+
+
+def console_script() -> Path | None:
+    """The ``scp`` console script installed beside this interpreter (``pip install``), or
+    None. It runs ``from sccli.cli import main; sys.exit(main())``; with ``PYTHONPATH`` set
+    (:func:`process`) it imports the package measured, as ``python -m sccli`` does."""
+    path = Path(sys.executable).parent / "scp"
+    return path if path.is_file() else None
+
+
 def process(args: list[str], before: str | None = None, clear=None) -> tuple[float, float]:
-    """Wall seconds and peak resident MiB of one fresh process ``python ARGS``; ``clear``: a
+    """Wall seconds and peak resident MiB of one fresh process ``python ARGS`` (``scp
+    ARGS[1:]``, the console script, when ``ARGS[0]`` is :data:`SCRIPT`); ``clear``: a
     folder removed first (a run's output folder: no run pays for deleting the last one's).
 
     The package comes from ``before`` or else from this checkout, through ``PYTHONPATH``; the
@@ -52,8 +66,9 @@ def process(args: list[str], before: str | None = None, clear=None) -> tuple[flo
     env = dict(os.environ, COLUMNS="120", PYTHONPATH=before or str(HERE.parent))
     if clear is not None:
         shutil.rmtree(clear, ignore_errors=True)
+    command = [str(console_script()), *args[1:]] if args[0] == SCRIPT else [sys.executable, *args]
     t0 = time.perf_counter()
-    child = subprocess.Popen([sys.executable, *args], env=env, stdout=subprocess.DEVNULL,
+    child = subprocess.Popen(command, env=env, stdout=subprocess.DEVNULL,
                              stderr=subprocess.DEVNULL, cwd=tempfile.gettempdir())  # fmt: skip
     _, status, usage = os.wait4(child.pid, 0)
     wall = time.perf_counter() - t0
@@ -98,6 +113,12 @@ def _pair(args, runs, before, clear=None):
     return after, then
 
 
+def _alternate(commands: list[list[str]], runs: int, clear=None) -> list[float]:
+    """Median wall seconds of each command's fresh processes, the commands taking turns."""
+    got = [[process(args, clear=clear)[0] for args in commands] for _ in range(runs)]
+    return [statistics.median(g[k] for g in got) for k in range(len(commands))]
+
+
 def byte_compile(folder: Path) -> None:
     """Write the ``.pyc`` files of the package in ``folder``, as ``pip install .`` does for a
     user's install. An editable install (``pip install -e``) under ``PYTHONDONTWRITEBYTECODE``
@@ -131,6 +152,11 @@ def short_rows(runs: int, before: str | None, out: Path) -> list[dict]:
     track = scp("track", "five_bar_paper", "--out", str(out / "t"))
     (trk, _), (trk_before, _) = _pair(track, runs, before)
     naive = median_process(["-c", NAIVE, str(out / "naive.csv")], max(1, runs // 2))[0]
+    script = ""
+    if console_script() is not None:  # the command a user types, beside python -m sccli
+        module, typed = _alternate([track, [SCRIPT, *track[2:]]], runs)
+        script = (f"; the `scp` script {_s(typed)} ({naive / typed:.1f}x) against"
+                  f" `python -m sccli` {_s(module)} in turns")  # fmt: skip
     result = [
         {"what": "`scp --help`", "now": "0.27 s", "target": "<= 0.12 s",
          "measured": _side(help_, help_before) + f"; bare `python -c pass` {_s(floor)}"},
@@ -139,7 +165,7 @@ def short_rows(runs: int, before: str | None, out: Path) -> list[dict]:
         {"what": "`scp track five_bar_paper`, whole process", "now": "1.16 s",
          "target": "<= 0.40 s, and >= 12x faster than the naive numpy-pinv RK4 loop",
          "measured": _side(trk, trk_before)
-         + f"; naive loop as a process {_s(naive)}: {naive / trk:.1f}x"},
+         + f"; naive loop as a process {_s(naive)}: {naive / trk:.1f}x" + script},
     ]  # fmt: skip
     return result
 
