@@ -65,19 +65,24 @@ def planar_two_on_line(mechanism, path, profile, gain, normalize):
     p0x, p0y = (float(x) for x in path.start)
     ux, uy = (float(x) for x in path.direction)
     g1, g2 = (float(g) for g in gain)
-    cos, sin, sqrt = math.cos, math.sin, math.sqrt
     constant = getattr(profile, "constant", None)  # b does not depend on t: no call
 
-    def unpacked(t, s, th1, th2):
+    # The constants are keyword defaults, so the body reads them as fast locals (a closure's
+    # cells cost 6% of these 56,000 calls); ``-l_i`` is negated once (``-l * x`` is
+    # ``(-l) * x``: the same bits).
+    def unpacked(t, s, th1, th2, p0x=p0x, p0y=p0y, ux=ux, uy=uy, o1x=o1x, o1y=o1y,
+                 arm1=arm1, neg1=-arm1, half1=half1, o2x=o2x, o2y=o2y, arm2=arm2, neg2=-arm2,
+                 half2=half2, g1=g1, g2=g2, constant=constant, profile=profile,
+                 normalize=normalize, cos=math.cos, sin=math.sin, sqrt=math.sqrt):  # fmt: skip
         px, py = p0x + s * ux, p0y + s * uy
         c, sn = cos(th1), sin(th1)
         rx, ry = px + o1x - arm1 * c, py + o1y - arm1 * sn
         e1 = 0.5 * (rx * rx + ry * ry) - half1
-        j1, d1 = rx * ux + ry * uy, -arm1 * (c * ry - sn * rx)
+        j1, d1 = rx * ux + ry * uy, neg1 * (c * ry - sn * rx)
         c, sn = cos(th2), sin(th2)
         rx, ry = px + o2x - arm2 * c, py + o2y - arm2 * sn
         e2 = 0.5 * (rx * rx + ry * ry) - half2
-        j2, d2 = rx * ux + ry * uy, -arm2 * (c * ry - sn * rx)
+        j2, d2 = rx * ux + ry * uy, neg2 * (c * ry - sn * rx)
         v1, v2 = g1 * e1, g2 * e2
         nu0, nu1, nu2 = d1 * d2, -j1 * d2, -j2 * d1
         nn = nu0 * nu0 + nu1 * nu1 + nu2 * nu2

@@ -18,16 +18,24 @@ import numpy as np
 def machine() -> str:
     """This machine as it appears in the names of temporary files: its host name (readable,
     cut to 24 characters) and a hash of the full name and of the process-id namespace (two
-    hosts, or two containers sharing a folder, never take each other's pids for their own)."""
-    import hashlib
-    import socket
+    hosts, or two containers sharing a folder, never take each other's pids for their own).
 
-    host = socket.gethostname()
+    The host name is ``os.uname()``'s (what ``socket.gethostname`` returns on POSIX) and the
+    hash a CRC-32: loading ``socket`` and ``hashlib`` (OpenSSL) took 5 ms of every command
+    that writes a file."""
+    import zlib
+
+    if hasattr(os, "uname"):
+        host = os.uname().nodename
+    else:  # Windows
+        import socket
+
+        host = socket.gethostname()
     try:
         namespace = os.readlink("/proc/self/ns/pid")
     except OSError:
         namespace = ""
-    digest = hashlib.sha256(f"{host}\0{namespace}".encode()).hexdigest()[:8]
+    digest = format(zlib.crc32(f"{host}\0{namespace}".encode()), "08x")
     readable = "".join(c if c.isalnum() else "-" for c in host)[:24] or "host"
     return f"{readable}-{digest}"
 
