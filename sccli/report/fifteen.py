@@ -6,7 +6,10 @@ path: 15 digits are one more than its floating-point shortcut takes).
 Each value becomes a fixed slot of :data:`SLOT` bytes, NUL where a character is absent, and
 the NULs are dropped at the end (the text has none):
 
-``sign | prefix (0.000, nan, inf) | integer digits | point | fraction digits | exponent, separator``
+``sign, prefix (0.000, nan, inf) | integer digits, point, fraction digits | exponent, separator``
+
+(a word, two words, a word: the fraction's digits are the digits shifted one byte on, past
+the point).
 
 The digits are those of :mod:`sccli.kernels.compiled.text` (the same double-double rounding
 of ``|x| * 10**(14 - X)``, its powers of ten :data:`POW_HI`, :data:`POW_LO`), written eight
@@ -32,13 +35,13 @@ LOW, HIGH = 10 ** (DIGITS - 1), 10**DIGITS
 #: Attempts at the decimal exponent (``log10``, then steps of one near a power of ten).
 ATTEMPTS = 4
 #: Words (uint64) of one value's slot, and its bytes.
-WORDS = 6
+WORDS = 4
 SLOT = 8 * WORDS
 #: Where the separator goes in the last word (after an exponent of at most 5 bytes).
 SEPARATOR_BYTE = 6
 POW_MIN, POW_MAX = -300, 300
 ASCII_ZEROS = np.uint64(0x3030303030303030)
-EIGHT = np.uint64(10**8)
+EIGHT, BYTE = np.uint64(10**8), np.uint64(8)
 #: Prefix kinds (byte 1 on of the first word): none, ``0.``, ``0.0``, ``0.00``, ``0.000``,
 #: ``nan``, ``inf``.
 PREFIX_TEXT = ["", "0.", "0.0", "0.00", "0.000", "nan", "inf"]
@@ -56,7 +59,7 @@ PREFIX = np.array([_word(t, 1) for t in PREFIX_TEXT], dtype=np.uint64)
 EXPONENT = np.array(
     [0] + [_word(f"e{x:+03d}") for x in range(-EXP_OFFSET, EXP_OFFSET + 1)], dtype=np.uint64
 )
-MINUS, POINT = np.uint64(ord("-")), np.uint64(ord("."))
+MINUS = np.uint64(ord("-"))
 COMMA = np.uint64(ord(",") << (8 * SEPARATOR_BYTE))
 NEWLINE = np.uint64(ord("\n") << (8 * SEPARATOR_BYTE))
 
@@ -147,10 +150,13 @@ def _masks(start: int, stop: int) -> tuple[int, int]:
     return bits & (2**64 - 1), bits >> 64
 
 
-#: Masks of the digit bytes (1..15 of the two digit words) a slot keeps, one table per word:
-#: the integer part's ``INTEGER[w][lead]`` (bytes ``1..lead``) and the fraction's
-#: ``FRACTION[w][16 * lead + sig]`` (bytes ``lead + 1..sig``).
-INTEGER = np.array([_masks(1, lead + 1) for lead in range(16)], dtype=np.uint64).T.copy()
+#: The body's byte masks (digits ``0..14`` at bytes ``0..14`` of two words), one table per
+#: word: the integer part's ``INTEGER[w][lead]`` (bytes ``0..lead - 1``), the point's
+#: ``POINTS[w][lead]`` (byte ``lead``) and the fraction's ``FRACTION[w][16 * lead + sig]``
+#: (bytes ``lead + 1..sig``, of the digits shifted one byte on).
+INTEGER = np.array([_masks(0, lead) for lead in range(16)], dtype=np.uint64).T.copy()
+POINTS = np.array([_masks(lead, lead + 1) for lead in range(16)], dtype=np.uint64).T.copy()
+POINTS &= np.uint64(0x2E2E2E2E2E2E2E2E)  # "." in every byte, kept where the mask is
 FRACTION = np.array([_masks(lead + 1, sig + 1) for lead in range(16) for sig in range(16)],
                     dtype=np.uint64).T.copy()  # fmt: skip
 
@@ -184,12 +190,15 @@ def _block(data: np.ndarray) -> bytes:
     ok &= fast
     other = np.flatnonzero(~ok)  # zeros, NaN, infinities, hard values: few
     n[other] = 0
-    # digits 0..14 at bytes 1..15 of two words (byte 0: the leading zero of n // 10**8)
-    words = ascii8(n // EIGHT), ascii8(n % EIGHT)
+    # digits 0..6 at bytes 1..7 (byte 0: the leading zero of n // 10**8), 7..14 at 0..7
+    high, low = ascii8(n // EIGHT), ascii8(n % EIGHT)
     # significant digits: 15 less the trailing zeros (zero bytes atop the second word)
-    tail = _top_zero_bytes(words[1])
-    tail = np.where(tail < 8, tail, 8 + _top_zero_bytes(words[0]))
+    tail = _top_zero_bytes(low)
+    tail = np.where(tail < 8, tail, 8 + _top_zero_bytes(high))
     sig = DIGITS - tail
+    eight = np.uint64(56)
+    text = ((high >> BYTE) | (low << eight)) + ASCII_ZEROS, (low >> BYTE) + ASCII_ZEROS
+    after = text[0] << BYTE, (text[1] << BYTE) | (text[0] >> eight)  # one byte on
     fixed = (x >= -4) & (x < DIGITS)
     small = fixed & (x < 0)  # 0.000ddd
     lead = np.where(fixed, np.maximum(x + 1, 0), 1)  # integer digits: ddd.ddd, 0.ddd, d.ddde+X
@@ -204,15 +213,13 @@ def _block(data: np.ndarray) -> bytes:
     point = (sig > lead) & ~small
     pair = 16 * lead + sig
     for w in (0, 1):
-        text = words[w] + ASCII_ZEROS
-        out[:, 1 + w] = text & INTEGER[w].take(lead)
-        out[:, 3 + w] = text & FRACTION[w].take(pair)
-    out[:, 3] |= point * POINT  # (byte 0 of the fraction's digits: never a digit)
-    out[:, 5] = EXPONENT[exponent] | COMMA
-    out.reshape(data.shape + (WORDS,))[:, -1, 5] ^= COMMA ^ NEWLINE
+        body = (text[w] & INTEGER[w].take(lead)) | (after[w] & FRACTION[w].take(pair))
+        out[:, 1 + w] = body | (POINTS[w].take(lead) * point)
+    out[:, 3] = EXPONENT[exponent] | COMMA
+    out.reshape(data.shape + (WORDS,))[:, -1, 3] ^= COMMA ^ NEWLINE
     out[other[nan], 0] = PREFIX[NAN_PREFIX]  # no sign
     for i in other[~(zero | nan | inf)].tolist():  # the hard values: Python's own text
         piece = ("%.15g" % v[i]).encode()  # noqa: UP031 (Python's own %)
-        out[i, : WORDS - 1] = 0
+        out[i, : WORDS - 1] = 0  # (24 bytes: '-1.23456789012345e-100' is 22)
         out.view(np.uint8)[i, : len(piece)] = np.frombuffer(piece, dtype=np.uint8)
     return out.tobytes().translate(None, b"\0")
