@@ -1,7 +1,5 @@
 """``scp animate``: the mechanism moving along its path, as a GIF."""
 
-from __future__ import annotations
-
 import time
 from pathlib import Path
 from typing import Annotated

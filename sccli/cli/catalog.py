@@ -1,7 +1,5 @@
 """``scp scenarios`` and ``scp mechanisms``: what is built in."""
 
-from __future__ import annotations
-
 import json
 import re
 from typing import Annotated

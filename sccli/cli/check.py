@@ -1,7 +1,5 @@
 """``scp check``: a CI gate over many scenarios in one process."""
 
-from __future__ import annotations
-
 from pathlib import Path
 from typing import Annotated
 

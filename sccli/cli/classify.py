@@ -1,7 +1,5 @@
 """``scp classify``: every singularity along the path, located and classified."""
 
-from __future__ import annotations
-
 from pathlib import Path
 from typing import Annotated
 

@@ -11,6 +11,7 @@ import ast
 import gc
 import importlib
 import importlib.util
+import inspect
 from collections.abc import Mapping, MutableMapping
 
 import typer
@@ -31,11 +32,15 @@ def docstring(target: str) -> str:
 
 def load(name: str, target: str, settings: dict, options=None):
     """The click command for ``"module:function"``, built as ``app.command(name, **options)``
-    would (``options(name, docstring) -> dict``)."""
+    would (``options(name, docstring) -> dict``). The docstring is the imported function's
+    (what :func:`docstring` reads from the source, without parsing the module again: 3 ms);
+    from the source under ``python -OO``, which drops docstrings."""
     module, function = target.split(":")
     single = typer.Typer(**{**settings, "add_completion": False})
-    extra = {} if options is None else options(name, docstring(target))
-    single.command(name, **extra)(getattr(importlib.import_module(module), function))
+    command = getattr(importlib.import_module(module), function)
+    doc = inspect.cleandoc(command.__doc__) if command.__doc__ else docstring(target)
+    extra = {} if options is None else options(name, doc)
+    single.command(name, **extra)(command)
     if not gc.isenabled():  # (sccli.cli.main turned it off for the imports)
         gc.freeze()
         gc.enable()

@@ -1,7 +1,5 @@
 """``scp map``: reachable regions and singularity loci of a planar mechanism."""
 
-from __future__ import annotations
-
 import time
 from contextlib import contextmanager
 from pathlib import Path

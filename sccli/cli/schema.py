@@ -1,7 +1,5 @@
 """``scp schema`` and ``scp validate``: the scenario format, and checking files against it."""
 
-from __future__ import annotations
-
 from pathlib import Path
 from typing import Annotated
 

@@ -1,7 +1,5 @@
 """``scp show``: the model at the start point."""
 
-from __future__ import annotations
-
 from typing import Annotated
 
 from sccli.cli.common import (

@@ -1,7 +1,5 @@
 """``scp sweep``: classify or track every case of a family of scenarios, resumably, on Dask."""
 
-from __future__ import annotations
-
 import dataclasses
 import time
 from contextlib import ExitStack

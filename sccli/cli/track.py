@@ -1,7 +1,5 @@
 """``scp track`` and ``scp compare``: simulate SC tracking, and compare with the usual methods."""
 
-from __future__ import annotations
-
 import math
 from pathlib import Path
 from typing import Annotated
