@@ -298,8 +298,9 @@ def dedupe(events: list, where: Callable, gap: float) -> list:
     with the smaller measure is kept. Events have ``point`` (an :class:`sc.PointClass`)."""
     out: list = []
     for e in sorted(events, key=where):
-        if out and out[-1].point.kind == e.point.kind and abs(where(out[-1]) - where(e)) < gap:
-            if e.point.measure < out[-1].point.measure:
+        last = out[-1].point if out else None
+        if last is not None and last.kind == e.point.kind and abs(where(out[-1]) - where(e)) < gap:
+            if e.point.measure < last.measure:
                 out[-1] = e
             continue
         out.append(e)

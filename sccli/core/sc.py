@@ -30,6 +30,7 @@ Scale-free measures (all in ``[0, 1]``, zero at the singularity):
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -51,9 +52,12 @@ NUMERIC_ERRORS = (ZeroDivisionError, OverflowError, ValueError, np.linalg.LinAlg
 RELATION = {"regular": None, "S1": "A", "S2": "A", "S3": "B", "S4": "B", PLATFORM: "A"}
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class Linearization:
     """Everything first-order about the mechanism at augmented points ``q``.
+
+    A read-only record (not frozen: a classify builds many, and a frozen dataclass's
+    ``__init__`` costs four times as much).
 
     Attributes
     ----------
@@ -182,9 +186,10 @@ def null_space_diagonal(j_s: np.ndarray, d: np.ndarray) -> np.ndarray:
     return np.concatenate([(others[..., :1] * d[..., :1]), -j_s * others], axis=-1)
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class Measures:
-    """Scale-free singularity measures at one or many points (see module docstring).
+    """Scale-free singularity measures at one or many points (see module docstring); a
+    read-only record (not frozen, as :class:`Linearization`).
 
     Attributes
     ----------
@@ -324,9 +329,10 @@ def classify_point(lin: Linearization, tol: float = TOL, near_tol: float = NEAR_
     ``near_tol`` give the near-kinds for points that are not singular at ``tol``.
     """
     m = measures(lin)
-    values = {"theta_min": float(np.min(m.theta)), "s": float(m.s), "nu": float(m.nu)}
+    theta = np.asarray(m.theta, dtype=float).tolist()  # one point: plain floats are cheaper
+    values = {"theta_min": _least(theta), "s": float(m.s), "nu": float(m.nu)}
     for threshold, near in ((tol, False), (near_tol, True)):
-        kind, measure = _kind_at(m, threshold)
+        kind, measure = _kind_at(theta, values["s"], values["nu"], threshold)
         if kind != "regular":
             chains = _chains(m, threshold) if kind != "S2" else tuple(range(1, lin.n + 1))
             return PointClass(kind, RELATION[kind], near, measure, chains, values)
@@ -372,23 +378,29 @@ def near_type_b(lin: Linearization, tol: float = TOL, near_tol: float = NEAR_TOL
     return PointClass(kind, RELATION[kind], True, float(m.nu), _chains(m, near_tol), values)
 
 
-def _kind_at(m: Measures, threshold: float) -> tuple[str, float]:
-    small = np.sort(m.theta)
-    deficient = int(np.sum(small < threshold))
-    if deficient >= 2:
-        return "S4", float(small[1])
-    if deficient == 1:
-        if m.nu < threshold:
-            return "S3", float(m.nu)
-        return "S1", float(small[0])
-    if m.s < threshold:
-        return "S2", float(m.s)
-    return "regular", float("nan")
+def _least(values: list) -> float:
+    """``min(values)``, NaN if any is NaN (as ``np.min``)."""
+    return math.nan if any(v != v for v in values) else min(values)
+
+
+def _kind_at(theta: list, s: float, nu: float, threshold: float) -> tuple[str, float]:
+    """The kind and deciding measure of one point's measures at ``threshold`` (``theta``
+    the theta-measures as floats; NaN is never below a threshold)."""
+    small = sorted(x for x in theta if x < threshold)
+    if len(small) >= 2:
+        return "S4", small[1]
+    if len(small) == 1:
+        if nu < threshold:
+            return "S3", nu
+        return "S1", small[0]
+    if s < threshold:
+        return "S2", s
+    return "regular", math.nan
 
 
 def _chains(m: Measures, threshold: float) -> tuple[int, ...]:
     """1-based chains that move in the (near) null space of ``J_theta``."""
     if m.theta_null is None:
-        return tuple(int(i) + 1 for i in np.flatnonzero(m.theta < threshold))
+        return tuple(i + 1 for i, x in enumerate(np.asarray(m.theta).tolist()) if x < threshold)
     vectors = m.theta_null[:, m.theta < threshold]
     return tuple(int(i) + 1 for i in np.flatnonzero(np.abs(vectors).max(axis=1) > CHAIN_TOL))

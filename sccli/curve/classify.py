@@ -260,13 +260,13 @@ def _result(samples, events, terms, note, q_start, settings) -> ClassifyResult:
 def _pull_on(curve: Curve, q0: np.ndarray):
     """Bring the start onto ``eta = 0`` by minimum-norm Newton; say what was done."""
     u0 = curve.to_u(q0)
-    eta0 = float(np.abs(curve.lin(u0).eta).max())
     u, ok, steps, moved = curve.newton(u0)
-    where = f"s = {q0[0]:.6g}, theta = {vector(q0[1:])}"
     if not ok:
+        where = f"s = {q0[0]:.6g}, theta = {vector(q0[1:])}"
         return u0, f"the start ({where}) could not be pulled onto eta = 0 by Newton's method", False
     if steps <= 1 and moved <= curve.xtol:
         return u, "start on the curve (eta = 0)", True
+    eta0 = float(np.abs(curve.lin(u0).eta).max())
     q = curve.to_q(u)
     return (
         u,

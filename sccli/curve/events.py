@@ -30,6 +30,7 @@ chord), so every evaluated point lies on ``eta = 0``. Location tolerance: :data:
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
@@ -90,9 +91,10 @@ class Event:
     def theta(self) -> np.ndarray:
         return self.q[1:]
 
-    @property
+    @cached_property
     def point(self) -> sc.PointClass:
-        """The event's classification as an :class:`sccli.core.sc.PointClass`."""
+        """The event's classification as an :class:`sccli.core.sc.PointClass` (built once:
+        merging events reads it many times)."""
         return sc.PointClass(
             self.kind, self.relation, self.near, self.measure, self.chains, self.measures,
             self.direction,

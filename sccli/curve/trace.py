@@ -48,9 +48,10 @@ SIGNS, MINIMA, NEAR_START, BOUNDS = 1, 2, 4, 8
 ALL_TESTS = SIGNS | MINIMA | NEAR_START | BOUNDS
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class Sample:
-    """One accepted point of the traced curve.
+    """One accepted point of the traced curve; a read-only record (not frozen: a classify
+    builds one per step, and a frozen dataclass's ``__init__`` costs four times as much).
 
     Attributes
     ----------

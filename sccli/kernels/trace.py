@@ -125,10 +125,10 @@ def linearization(m: Model, mechanism, path, q) -> sc.Linearization:
         compiled.evaluate_one(m.chains, m.u, q, m.tangent, w, scale, buf)
         eta, js, d = buf[:n], buf[n : 2 * n], buf[2 * n : 3 * n]
         nu = buf[3 * n : 4 * n + 1]
-        meas = buf[4 * n + 1 : 6 * n + 5]
         d_pose = buf[6 * n + 5 :].reshape(n, dof)
-        s, nu_m, p, p_det = meas[2 * n :]
-        known = sc.Measures(meas[:n], None, meas[n : 2 * n], s, nu_m, p, p_det)
+        s, nu_m, p, p_det = buf[6 * n + 1 : 6 * n + 5].tolist()  # plain floats, as samples'
+        known = sc.Measures(buf[4 * n + 1 : 5 * n + 1], None, buf[5 * n + 1 : 6 * n + 1], s,
+                            nu_m, p, p_det)  # fmt: skip
         return sc.Linearization(q, eta, js, d, d_pose, m.tangent, True, w, scale, nu, known)
     flat = np.ascontiguousarray(q.reshape(-1, q.shape[-1]))
     count = len(flat)
@@ -160,12 +160,11 @@ def _samples(rec, count: int, n: int, scale: np.ndarray) -> list[Sample]:
     """The :class:`Sample` of record rows ``2 .. count + 1`` (their arrays views of the
     records, their numbers plain floats)."""
     U, T, SIG, ARC, B = (x[2 : 2 + count] for x in rec)
-    Q = U / scale
     theta, s_chain, eta = B[:, 4 * n + 1 : 5 * n + 1], B[:, 5 * n + 1 : 6 * n + 1], B[:, :n]
-    numbers = zip(SIG.tolist(), ARC.tolist(), B[:, 3 * n].tolist(),
-                  B[:, 6 * n + 1 : 6 * n + 5].tolist(), strict=True)  # fmt: skip
+    rows = zip(U, U / scale, T, theta, s_chain, eta, SIG.tolist(), ARC.tolist(),
+               B[:, 3 * n].tolist(), B[:, 6 * n + 1 : 6 * n + 5].tolist(), strict=True)  # fmt: skip
     out = []
-    for r, (sigma, arc, nu0, (s, nu, p, p_det)) in enumerate(numbers):
-        m = sc.Measures(theta[r], None, s_chain[r], s, nu, p, p_det)
-        out.append(Sample(U[r], Q[r], arc, T[r], int(sigma), nu0, m, eta[r]))
+    for u, q, t, th, s_ch, e, sigma, arc, nu0, (s, nu, p, p_det) in rows:
+        m = sc.Measures(th, None, s_ch, s, nu, p, p_det)
+        out.append(Sample(u, q, arc, t, int(sigma), nu0, m, e))
     return out

@@ -40,19 +40,65 @@ def quoted(text: str) -> str:
     return shown if len(shown) <= 80 else shown[:77] + "..."
 
 
-def apply_overrides(document: dict, assignments: list[str], expand=None) -> dict:
+def apply_overrides(document: dict, assignments: list[str], expand=None, parse=None) -> dict:
     """A copy of ``document`` with every assignment applied in order.
 
-    ``expand(name) -> dict`` turns a library mechanism name into its entry.
+    ``expand(name) -> dict`` turns a library mechanism name into its entry; ``parse(text) ->
+    (keys, value)`` reads an assignment (:func:`parse_assignment`; many variants of one
+    document pass a :class:`Assignments` memo).
     """
-    doc = copy.deepcopy(document)
+    doc = copy_document(document)
     for text in assignments:
-        keys, value = parse_assignment(text)
+        keys, value = (parse or parse_assignment)(text)
         named = isinstance(doc.get("mechanism"), str)
         if keys[0] == "mechanism" and len(keys) > 1 and named and expand is not None:
             doc["mechanism"] = copy.deepcopy(expand(doc["mechanism"]))
         _assign(doc, keys, value, text)
     return doc
+
+
+class Assignments:
+    """:func:`parse_assignment` with each text read once (a sweep repeats each value over
+    the other variations); every call returns its own copy of a list or mapping value."""
+
+    def __init__(self):
+        self._read: dict[str, tuple[list[str], object]] = {}
+
+    def __call__(self, text: str) -> tuple[list[str], object]:
+        if text not in self._read:  # an invalid text raises, every time it is given
+            self._read[text] = parse_assignment(text)
+        keys, value = self._read[text]
+        return list(keys), copy_document(value)
+
+
+def copy_document(node):
+    """A copy of parsed YAML data that an assignment may change.
+
+    Mappings and lists are copied and scalars (immutable) shared, several times faster than
+    ``copy.deepcopy``; a document in which one mapping or list appears twice (a YAML alias)
+    is deep-copied, which keeps the aliases shared as they were.
+    """
+    try:
+        return _plain_copy(node, set())
+    except _Shared:
+        return copy.deepcopy(node)
+
+
+class _Shared(Exception):
+    """A mapping or list met twice while copying."""
+
+
+def _plain_copy(node, seen: set):
+    if isinstance(node, (dict, list)):
+        if id(node) in seen:
+            raise _Shared
+        seen.add(id(node))
+        if isinstance(node, dict):
+            return {k: _plain_copy(v, seen) for k, v in node.items()}
+        return [_plain_copy(v, seen) for v in node]
+    if isinstance(node, (str, int, float, bool, type(None))):
+        return node
+    return copy.deepcopy(node)  # anything else YAML makes (dates, sets, bytes)
 
 
 def _assign(doc, keys: list[str], value, text: str) -> None:

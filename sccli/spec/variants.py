@@ -13,7 +13,7 @@ from collections.abc import Sequence
 
 from sccli.spec.fields import Field, SpecError
 from sccli.spec.library import library_entry
-from sccli.spec.overrides import apply_overrides
+from sccli.spec.overrides import Assignments, apply_overrides
 from sccli.spec.scenario import Scenario, build_scenario, read_scenario
 
 
@@ -44,9 +44,10 @@ def load_variants(
     document, label, stem = read_scenario(source)
     out: list[Scenario | SpecError] = []
     built: dict = {}  # mechanisms and dynamics of equal blocks, built once
+    parse = Assignments()  # each assignment's value read once
     for variation in variations:
         try:
-            doc = apply_overrides(document, [*sets, *variation], library_entry)
+            doc = apply_overrides(document, [*sets, *variation], library_entry, parse)
             out.append(build_scenario(Field(doc, "", label), default_name=stem, built=built))
         except SpecError as e:
             out.append(e)
