@@ -136,9 +136,10 @@ class Param:
         return tau
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class Found:
-    """A located and classified point: parameter ``tau``, point ``x``, its class."""
+    """A located and classified point: parameter ``tau``, point ``x``, its class (a
+    read-only record, as :class:`sccli.core.sc.PointClass`)."""
 
     tau: float
     x: np.ndarray

@@ -283,9 +283,10 @@ def _svd(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return sv, vt
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class PointClass:
-    """Classification of one point of the path-induced curve (paper section 3).
+    """Classification of one point of the path-induced curve (paper section 3); a read-only
+    record (not frozen, as :class:`Linearization`).
 
     Attributes
     ----------

@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from functools import cached_property
 
 import numpy as np
 
@@ -296,12 +297,29 @@ class Piece:
 
     def __init__(self, curve: Curve, a: Sample, b: Sample):
         self.curve, self.a, self.b = curve, a, b
-        chord = b.u - a.u
-        self.length = norm_seq(chord)
-        self.normal = chord / self.length
-        #: the end tangents scaled by the chord length (the Hermite guess's)
-        self.ta, self.tb = a.tangent * self.length, b.tangent * self.length
         self._seen: dict[float, np.ndarray] = {}
+
+    # The geometry is computed when first asked for: of the pieces a trace step makes for its
+    # stop tests most are never evaluated.
+    @cached_property
+    def length(self) -> float:
+        """The chord's length."""
+        return norm_seq(self.b.u - self.a.u)
+
+    @cached_property
+    def normal(self) -> np.ndarray:
+        """The unit chord."""
+        return (self.b.u - self.a.u) / self.length
+
+    @cached_property
+    def ta(self) -> np.ndarray:
+        """The start tangent scaled by the chord length (the Hermite guess's)."""
+        return self.a.tangent * self.length
+
+    @cached_property
+    def tb(self) -> np.ndarray:
+        """The end tangent scaled by the chord length."""
+        return self.b.tangent * self.length
 
     def guess(self, lam: float) -> np.ndarray:
         l2, l3 = lam * lam, lam * lam * lam
