@@ -196,7 +196,7 @@ def minimum_events(curve: Curve, samples: list, tol: float, near_tol: float) -> 
     ``samples`` are three consecutive samples; the minimum is searched over both pieces
     (parameter ``tau`` in ``[-1, 0]`` on the first, ``[0, 1]`` on the second).
     """
-    values = {n: np.array([float(getattr(p.m, n)) for p in samples]) for n in MINIMA + ("p",)}
+    values = {n: [float(getattr(p.m, n)) for p in samples] for n in MINIMA + ("p",)}
     names = [n for n, v in values.items() if len(locate.candidates(v, near_tol))]
     if locate.crosses([p.m.p_det for p in samples]):  # the sign-change test locates it
         names = [n for n in names if n != "p"]

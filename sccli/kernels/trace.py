@@ -33,6 +33,8 @@ class CompiledCurve:
 
         self._c = compiled
         self.curve, self.model = curve, m
+        self._arrays = model_arrays(m)
+        self._stepper, self._consts = None, ()  # the constants of the stepper last served
 
     def residual(self, u):
         n = self.model.n
@@ -84,16 +86,17 @@ class CompiledCurve:
         _load(rec, 1, samples[-1], n)
         if before > 1:
             _load(rec, 0, samples[-2], n)
-        consts = (
-            stepper.h_max, stepper.h_min, float(stepper.arc_sign), stepper.cos_max,
-            stepper.cos_far, c.length, c.xtol, c.eta_tol, float(MAX_NEWTON), NEAR_B,
-            MAX_ANGLE, FAR_ANGLE,
-        )  # fmt: skip
+        if stepper is not self._stepper:  # a trace calls many times with one stepper
+            self._stepper, self._consts = stepper, (
+                stepper.h_max, stepper.h_min, float(stepper.arc_sign), stepper.cos_max,
+                stepper.cos_far, c.length, c.xtol, c.eta_tol, float(MAX_NEWTON), NEAR_B,
+                MAX_ANGLE, FAR_ANGLE,
+            )  # fmt: skip
         stops = (left, float(s_lo), float(s_hi), float(max_arc), first.u, periods,
                  float(c.scale[0]))  # fmt: skip
         bend = np.array(stepper.bend, dtype=float)
         count, how, reason, h, left, why = loops.run(
-            model_arrays(m), c.scale, consts, rec, before, stepper.h, bend, u0, stops,
+            self._arrays, c.scale, self._consts, rec, before, stepper.h, bend, u0, stops,
             float(near_tol), int(budget),
         )  # fmt: skip
         stepper.h, stepper.bend = h, bend
