@@ -114,8 +114,13 @@ def _pair(args, runs, before, clear=None):
 
 
 def _alternate(commands: list[list[str]], runs: int, clear=None) -> list[float]:
-    """Median wall seconds of each command's fresh processes, the commands taking turns."""
-    got = [[process(args, clear=clear)[0] for args in commands] for _ in range(runs)]
+    """Median wall seconds of each command's fresh processes, the commands taking turns in
+    an order reversed every other round (no command always runs after the same one)."""
+    got = []
+    for turn in range(runs):
+        order = list(range(len(commands)))[:: 1 if turn % 2 == 0 else -1]
+        times = {k: process(commands[k], clear=clear)[0] for k in order}
+        got.append([times[k] for k in range(len(commands))])
     return [statistics.median(g[k] for g in got) for k in range(len(commands))]
 
 
