@@ -68,3 +68,29 @@ def test_a_lazy_command_runs_and_a_typo_is_suggested():
     typo = runner.invoke(app, ["clasify", "five_bar_paper"])
     assert typo.exit_code == 2
     assert "classify" in typo.output
+
+
+ENVIRONMENT_PROBE = """
+import gc, json, os, sys
+sys.argv = ["scp", "scenarios"]
+from sccli.cli import main
+try:
+    main()
+except SystemExit:
+    pass
+print(json.dumps([os.environ.get("OPENBLAS_NUM_THREADS"), gc.isenabled()]))
+"""
+
+
+@pytest.mark.parametrize("given", [None, "3"])
+def test_scp_runs_one_blas_thread_unless_told_and_leaves_collection_on(given):
+    import os
+
+    env = {k: v for k, v in os.environ.items() if k != "OPENBLAS_NUM_THREADS"}
+    if given is not None:
+        env["OPENBLAS_NUM_THREADS"] = given
+    run = subprocess.run([sys.executable, "-c", ENVIRONMENT_PROBE], capture_output=True,
+                         text=True, check=True, env=env)  # fmt: skip
+    threads, collecting = json.loads(run.stdout.strip().splitlines()[-1])
+    assert threads == (given or "1")
+    assert collecting
