@@ -74,9 +74,10 @@ def _root(
 #: Environment defaults of a ``scp`` process (a user's own setting wins). The commands'
 #: matrices are small (at most 7 x 7, batched over samples), on which OpenBLAS's worker
 #: threads (numpy's BLAS and LAPACK; one per core, started as numpy loads) only spin beside
-#: the one thread doing the work: on the 2-core machine `scp classify five_bar_paper` took
-#: 0.28 s wall and 0.33 s CPU with them, 0.23 s and 0.22 s without. Dask's worker processes
-#: (`scp sweep`) inherit it, one BLAS thread per worker.
+#: the one thread doing the work, and starting them is most of numpy's import (0.14 s, 0.08 s
+#: with one). On the 2-core machine `scp track five_bar_paper` took 0.43 s with them, 0.38 s
+#: without; `scp classify five_bar_paper` 0.28 s wall and 0.33 s CPU, 0.23 s and 0.22 s.
+#: Dask's worker processes (`scp sweep`) inherit it, one BLAS thread per worker.
 ENVIRONMENT = {"OPENBLAS_NUM_THREADS": "1"}
 
 

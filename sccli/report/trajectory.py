@@ -66,13 +66,13 @@ def compiled_text(values: int) -> bool:
         return False
     if mode == "numba":
         return True
-    python = values * NUMPY_FORMAT
-    if python <= TEXT_LOADED:  # below the least it costs: no need to look at the cache
+    text = values * NUMPY_FORMAT
+    if text <= TEXT_LOADED:  # below the least it costs: no need to look at the cache
         return False
     cost = TEXT_LOADED if policy.loaded() else TEXT_LOAD
     if not policy.cached(("text",)):
         cost += TEXT_COMPILE
-    return python > cost
+    return text > cost
 
 
 class CsvTrajectory:
