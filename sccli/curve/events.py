@@ -239,7 +239,7 @@ def polish_type_b(curve: Curve, u: np.ndarray, reach: float = 0.0, iters: int = 
     x = np.array(u, dtype=float)
 
     def nu_u(v):
-        return curve.lin(v).nu() * curve.scale
+        return curve.nu(v) * curve.scale
 
     for _ in range(iters):
         eta, J = curve.residual(x)

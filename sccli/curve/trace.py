@@ -118,6 +118,12 @@ class Curve:
             return self.compiled.lin(u)
         return sc.linearize(self.mechanism, self.path, self.to_q(u))
 
+    def nu(self, u: np.ndarray) -> np.ndarray:
+        """``lin(u).nu()``: the null space function at ``u`` (plain, not scaled)."""
+        if self.compiled is not None:
+            return self.compiled.nu(u)
+        return self.lin(u).nu()
+
     def residual(self, u: np.ndarray):
         """``eta`` and ``J_u`` at ``u``, straight from ``Mechanism.linearize`` (the corrector's
         inner loop; :func:`sccli.core.sc.linearize` builds the same plus what measures need)."""

@@ -62,6 +62,11 @@ class CompiledCurve:
         q = np.asarray(u, dtype=float) / self.curve.scale
         return linearization(self.model, self.curve.mechanism, self.curve.path, q)
 
+    def nu(self, u) -> np.ndarray:
+        """``lin(u).nu()`` alone (the same evaluation, without the linearization's record)."""
+        n, q = self.model.n, np.asarray(u, dtype=float) / self.curve.scale
+        return _evaluated(self.model, q)[3 * n : 4 * n + 1]
+
     def quiet(self, stepper, samples: list, left: bool, ends: tuple, budget: int):
         """Quiet steps of ``stepper`` compiled (:func:`sccli.kernels.compiled.trace.run`):
         those on which no event test and no stop of ``classify`` can fire.
@@ -124,8 +129,7 @@ def linearization(m: Model, mechanism, path, q) -> sc.Linearization:
     n, w, scale = m.n, m.weights, m.scale
     if q.ndim == 1:  # one point: everything the location loops ask, in one call
         dof = len(m.tangent)
-        buf = np.empty(n * (dof + 6) + 5)  # few arguments: numba's dispatch checks each
-        compiled.evaluate_one(m.chains, m.u, q, m.tangent, w, scale, buf)
+        buf = _evaluated(m, q)
         eta, js, d = buf[:n], buf[n : 2 * n], buf[2 * n : 3 * n]
         nu = buf[3 * n : 4 * n + 1]
         d_pose = buf[6 * n + 5 :].reshape(n, dof)
@@ -144,6 +148,16 @@ def linearization(m: Model, mechanism, path, q) -> sc.Linearization:
         q, eta.reshape(*lead, n), js.reshape(*lead, n), d.reshape(*lead, n),
         d_pose.reshape(*lead, n, -1), tangent, True, w, scale,
     )  # fmt: skip
+
+
+def _evaluated(m: Model, q: np.ndarray) -> np.ndarray:
+    """:func:`sccli.kernels.compiled.evaluate_one`'s buffer at one point ``q (n+1,)``:
+    ``eta, j_s, d, nu, theta, s_chain, (s, nu, p, p_det), D_p phi``."""
+    from sccli.kernels import compiled
+
+    buf = np.empty(m.n * (len(m.tangent) + 6) + 5)  # few arguments: numba's dispatch checks each
+    compiled.evaluate_one(m.chains, m.u, q, m.tangent, m.weights, m.scale, buf)
+    return buf
 
 
 def for_curve(curve) -> CompiledCurve | None:
