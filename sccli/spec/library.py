@@ -13,7 +13,7 @@ from pathlib import Path
 from sccli.mechanisms import Mechanism
 from sccli.spec.builders import build_planar_rotary_rod, build_prismatic, build_spatial_rotary_rod
 from sccli.spec.fields import Field, SpecError
-from sccli.spec.yamlio import read_yaml
+from sccli.spec.yamlio import read_builtin
 
 
 @cache
@@ -31,7 +31,7 @@ def library_path() -> Path:
 def library() -> dict:
     """The raw library: ``{name: entry}``."""
     path = library_path()
-    return Field(read_yaml(path), "", path.name).mapping().value
+    return Field(read_builtin(path), "", path.name).mapping().value
 
 
 def known_mechanisms() -> list[str]:

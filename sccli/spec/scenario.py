@@ -30,7 +30,7 @@ from sccli.spec.library import build_mechanism, library_entry
 from sccli.spec.overrides import apply_overrides
 from sccli.spec.registry import defaults, keys
 from sccli.spec.run import RunSettings, run_settings
-from sccli.spec.yamlio import read_yaml
+from sccli.spec.yamlio import read_builtin, read_yaml
 
 SCENARIO_DIR = Path(__file__).resolve().parent.parent / "scenarios"
 _TOP = keys("scenario")
@@ -129,8 +129,9 @@ def load_scenario(name_or_path: str, overrides: list[str] = ()) -> Scenario:
 def read_scenario(name_or_path: str) -> tuple[dict, str, str]:
     """The raw scenario document, the label errors name it by, and its default name."""
     path = scenario_file(name_or_path)
-    document = read_yaml(path)
-    label = str(path) if path.parent != SCENARIO_DIR else f"{path.stem} (built-in)"
+    builtin = path.parent == SCENARIO_DIR
+    document = read_builtin(path) if builtin else read_yaml(path)
+    label = f"{path.stem} (built-in)" if builtin else str(path)
     if not isinstance(document, dict):
         raise SpecError(f"{label}: expected a mapping of scenario fields at the top level")
     return document, label, path.stem
