@@ -55,6 +55,23 @@ def test_variants_share_a_mechanism_only_where_its_block_is_equal():
         np.testing.assert_array_equal(v.q0, one.q0)
 
 
+def test_variants_share_run_settings_only_where_the_run_block_is_equal():
+    sets = [*VARIATIONS[:2], ["run.duration=3"], ["run.b=2"]]
+    variants = load_variants("five_bar_paper", sets)
+    assert variants[0].track_settings is variants[1].track_settings
+    assert variants[2].track_settings is not variants[0].track_settings
+    for sets_, v in zip(sets, variants, strict=True):
+        assert repr(v.track_settings) == repr(load_scenario("five_bar_paper", sets_).track_settings)
+    assert variants[2].track_settings.duration == 3.0
+
+
+def test_a_bad_run_variant_fails_on_its_own_every_time():
+    variants = load_variants("five_bar_paper", [["run.rate=-1"], [], ["run.rate=-1"]])
+    assert isinstance(variants[0], SpecError) and isinstance(variants[2], SpecError)
+    assert str(variants[0]) == str(variants[2]) and "rate" in str(variants[0])
+    assert not isinstance(variants[1], SpecError)
+
+
 def test_a_bad_variant_yields_its_error_and_the_others_still_load():
     variants = load_variants("five_bar_paper", [["path.angle=banana"], []], sets=["run.b=1"])
     assert isinstance(variants[0], SpecError) and "path.angle" in str(variants[0])

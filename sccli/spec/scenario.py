@@ -141,7 +141,8 @@ def build_scenario(f: Field, default_name: str = "scenario", built: dict | None 
 
     ``built``: mechanisms and dynamics models already built from equal document blocks
     (:func:`sccli.spec.variants.load_variants` keeps one for its variants: those that change
-    only the path or the start share one mechanism; both are immutable).
+    only the path or the start share one mechanism; both are immutable), and so are the run
+    settings of equal ``run`` blocks.
     """
     f.mapping(_TOP)
     mechanism = _once(built, ("mechanism", f.value.get("mechanism")),
@@ -149,7 +150,8 @@ def build_scenario(f: Field, default_name: str = "scenario", built: dict | None 
     path = build_path(f["path"], mechanism)
     q0, note = build_start(f.get("start", {}), mechanism, path)
     run, options = f.get("run", {}).mapping(), f.get("classify", {}).mapping()
-    settings = run_settings(run, mechanism.n)
+    settings = _once(built, ("run", f.value.get("run"), mechanism.n),
+                     lambda: run_settings(run, mechanism.n))  # fmt: skip
     classify_options = classify_settings(options)
     classify_options.setdefault("direction", tracking_direction(mechanism, path, q0, settings))
     payload = f["payload"] if f.has("payload") else None
