@@ -9,7 +9,13 @@ from __future__ import annotations
 
 import os
 
-import numpy as np
+# One OpenBLAS thread, as `scp` runs (sccli.cli.main): with its worker threads, OpenBLAS's
+# small solves can round differently when the cores are busy (the last bits of a classify
+# moved with another process running), and the tests compare compiled and numpy paths bit
+# for bit. Set before numpy is first imported (the pool is made as numpy loads).
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+import numpy as np  # noqa: E402
 import pytest
 from hypothesis import settings
 
