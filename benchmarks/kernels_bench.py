@@ -23,6 +23,8 @@ from contextlib import contextmanager
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+# One OpenBLAS thread, as an `scp` process runs (sccli.cli.main; set before numpy loads)
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 from timing import median_time  # noqa: E402
 
