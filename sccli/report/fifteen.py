@@ -208,7 +208,7 @@ def _block(data: np.ndarray) -> bytes:
     lead[other] = sig[other] = zero  # "0" (or "-0"), else nothing
     prefix[other] = np.where(nan, NAN_PREFIX, np.where(inf, INF_PREFIX, 0))
     exponent[other] = 0
-    out = np.empty((len(v), WORDS), dtype=np.uint64)
+    out = np.empty((len(v), WORDS), dtype="<u8")  # the slots are little-endian words
     out[:, 0] = PREFIX[prefix] | (np.signbit(v) * MINUS)
     point = (sig > lead) & ~small
     pair = 16 * lead + sig
