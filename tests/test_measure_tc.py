@@ -1,0 +1,104 @@
+"""The compiled measures' arithmetic shortcuts keep their results: the 2 x 2 determinant
+written out gives the elimination's bits, the Jacobi rotation's tangent annihilates the pair
+in either form, and the secular solve stops at its converged root (against 50-digit
+arithmetic, hexa-like clustered poles included)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+pytest.importorskip("numba")
+from sccli.kernels.compiled.linalg import determinant_2, determinant_in_place  # noqa: E402
+from sccli.kernels.compiled.measure import (  # noqa: E402
+    HIGH_SQUARE,
+    LOW_SQUARE,
+    rotation_tangent,
+    sigma_min_diagonal,
+)
+
+
+def test_the_written_out_2x2_determinant_is_the_eliminations_bit_for_bit():
+    """Random, pivoting (|a10| > |a00|), exactly singular, zero pivots, signed zeros and
+    spread scales: the same float as the loop of :func:`determinant_in_place`."""
+    rng = np.random.default_rng(12)
+    cases = list(rng.normal(size=(3000, 2, 2)) * 10.0 ** rng.uniform(-150, 150, (3000, 1, 1)))
+    row = rng.normal(size=2)
+    cases += [
+        np.array([row, 3.0 * row]),  # exactly singular
+        np.array([[0.0, 1.0], [0.0, 2.0]]),  # no pivot in the first column
+        np.array([[0.0, 1.0], [2.0, 3.0]]),  # a swap forced by a zero
+        np.array([[1.0, 2.0], [0.5, 1.0]]),  # the second pivot vanishes exactly
+        np.array([[-0.0, 1.0], [0.0, -1.0]]),
+        np.zeros((2, 2)),
+    ]
+    for a in cases:
+        expect = determinant_in_place(a.copy())
+        got = determinant_2(a[0, 0], a[0, 1], a[1, 0], a[1, 1])
+        assert got == expect or (math.isnan(got) and math.isnan(expect)), a
+        assert math.copysign(1.0, got) == math.copysign(1.0, expect) or got != 0.0
+
+
+def _annihilated(alpha, beta, gamma, t):
+    """The dot product of the two columns after the rotation by ``t``, relative to the
+    columns' norms (exact arithmetic on the Gram entries in floats: ``(c^2 - s^2) gamma
+    + c s (alpha - beta)``)."""
+    c = 1.0 / math.sqrt(1.0 + t * t)
+    s = c * t
+    return abs((c * c - s * s) * gamma + c * s * (alpha - beta)) / math.sqrt(alpha * beta)
+
+
+def test_the_rotation_tangent_annihilates_the_pair_in_both_forms():
+    """The direct form and the scale-free form (through ``zeta``, for squares that would
+    overflow or underflow) agree to a few ulps and make the pair orthogonal to rounding;
+    at equal norms the angle is 45 degrees (``|t| = 1``)."""
+    rng = np.random.default_rng(4)
+    for _ in range(5000):
+        alpha, beta = rng.uniform(0.01, 2.0, 2)
+        gamma = rng.uniform(-1, 1) * math.sqrt(alpha * beta) * 10.0 ** rng.uniform(-15, 0)
+        t = rotation_tangent(beta - alpha, 2.0 * gamma)
+        zeta = (beta - alpha) / (2.0 * gamma)
+        ref = (1.0 if zeta >= 0 else -1.0) / (abs(zeta) + math.sqrt(1.0 + zeta * zeta))
+        assert abs(t - ref) <= 4 * np.spacing(abs(ref))
+        assert _annihilated(alpha, beta, gamma, t) <= 1e-15
+        scale = 10.0 ** rng.choice([-200.0, 200.0])  # the scale-free branch
+        d, g = (beta - alpha) * scale, 2.0 * gamma * scale
+        assert not (LOW_SQUARE < abs(g) < HIGH_SQUARE and abs(d) < HIGH_SQUARE)
+        assert abs(rotation_tangent(d, g) - ref) <= 4 * np.spacing(abs(ref))
+    assert abs(rotation_tangent(0.0, 0.5)) == 1.0 and abs(rotation_tangent(0.0, -0.5)) == 1.0
+
+
+def _secular_cases(rng, count):
+    """``(a, b)`` of ``[b | diag(a)]`` for n = 3..6: generic, clustered ``a`` (the hexa's
+    pairs of chains: poles ~1e-6 apart) and tiny ``b`` entries (the root next to a pole)."""
+    for trial in range(count):
+        n = 3 + trial % 4
+        a = rng.uniform(0.2, 0.6, n)
+        b = rng.normal(size=n) * 10.0 ** rng.uniform(-3, 0, n)
+        if trial % 2:
+            a[1::2] = a[0::2][: len(a[1::2])] * (1 + 1e-6 * rng.uniform(-1, 1))
+        if trial % 3 == 0:
+            b[int(rng.integers(n))] *= 1e-5
+        yield a, b
+
+
+def test_the_secular_solve_stops_at_its_root_to_50_digits():
+    """``sigma_min([b | diag(a)])`` against the smallest eigenvalue of ``diag(a^2) + b b^T``
+    in 50-digit arithmetic (mpmath), to 1e-14 relative: the converged Newton iterate, also
+    where the correction falls below half an ulp before the bracket closes."""
+    import mpmath
+
+    mpmath.mp.dps = 50
+    rng = np.random.default_rng(8)
+    for a, b in _secular_cases(rng, 300):
+        n = len(a)
+        m = mpmath.matrix(n, n)
+        for i in range(n):
+            for j in range(n):
+                m[i, j] = mpmath.mpf(float(b[i])) * mpmath.mpf(float(b[j]))
+            m[i, i] += mpmath.mpf(float(a[i])) ** 2
+        expect = float(mpmath.sqrt(min(mpmath.eigsy(m, eigvals_only=True))))
+        got = sigma_min_diagonal(a, b)
+        assert abs(got - expect) <= 1e-14 * expect, (a, b, got, expect)
