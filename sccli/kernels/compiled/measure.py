@@ -16,18 +16,20 @@ def measures_diagonal(d_pose, tangent, j_s, d_theta, w, scale, theta, s_chain, s
     """The scale-free measures of :func:`sccli.core.sc.measures` for diagonal ``J_theta`` at
     ``N`` points, into ``theta, s_chain (N, n)`` and ``s, nu (N,)``."""
     n = d_pose.shape[1]
-    col_a, col_b = np.empty(n), np.empty(n)
+    col_a, col_b, rows = np.empty(n), np.empty(n), np.empty(n)
     for k in range(d_pose.shape[0]):
         s[k], nu[k] = measures_at(
             d_pose[k], tangent[k], j_s[k], d_theta[k], w, scale, theta[k], s_chain[k], col_a,
-            col_b,
+            col_b, rows,
         )  # fmt: skip
 
 
 @njit(cache=True, error_model="numpy")
-def measures_at(d_pose, tangent, j_s, d_theta, w, scale, theta, s_chain, col_a, col_b):
+def measures_at(d_pose, tangent, j_s, d_theta, w, scale, theta, s_chain, col_a, col_b, rows):
     """:func:`measures_diagonal` at one point: ``theta, s_chain (n,)`` in place, returns the
-    ``s`` and ``nu`` measures (``col_a, col_b``: scratch, shape ``(n,)``)."""
+    ``s`` and ``nu`` measures (``col_a, col_b``: scratch, shape ``(n,)``; ``rows (n,)``
+    receives the norms of the weighted rows of ``D_p phi``, which :func:`platform_rows`
+    takes)."""
     n, dof = d_pose.shape
     speed = 0.0
     for j in range(dof):
@@ -39,6 +41,7 @@ def measures_at(d_pose, tangent, j_s, d_theta, w, scale, theta, s_chain, col_a, 
         for j in range(dof):
             row += (d_pose[i, j] / w[j]) ** 2
         row = max(math.sqrt(row), 1e-300)
+        rows[i] = row
         js_hat = j_s[i] / (row * speed)
         jt_hat = d_theta[i] / (row * scale[i])
         theta[i] = abs(jt_hat)
@@ -59,7 +62,7 @@ def measures_one(d_pose, tangent, j_s, d_theta, w, scale, out):
     n = d_pose.shape[0]
     out[2 * n], out[2 * n + 1] = measures_at(
         d_pose, tangent, j_s, d_theta, w, scale, out[:n], out[n : 2 * n], np.empty(n),
-        np.empty(n),
+        np.empty(n), np.empty(n),
     )  # fmt: skip
     out[2 * n + 2], out[2 * n + 3] = platform_one(d_pose, w)
 
@@ -303,6 +306,17 @@ def platform_into(d_pose, w, dp_hat, b, lu):
         row = max(math.sqrt(row), 1e-300)
         for j in range(dof):
             dp_hat[i, j] /= row
+    return _platform_of(dp_hat, b, lu)
+
+
+@njit(cache=True, error_model="numpy")
+def platform_rows(d_pose, w, rows, dp_hat, b, lu):
+    """:func:`platform_into` with the weighted rows' norms ``rows (n,)`` known (from
+    :func:`measures_at`, the same operations: the same bits), not computed again."""
+    n, dof = d_pose.shape
+    for i in range(n):
+        for j in range(dof):
+            dp_hat[i, j] = d_pose[i, j] / w[j] / rows[i]
     return _platform_of(dp_hat, b, lu)
 
 

@@ -14,7 +14,7 @@ from sccli.kernels.compiled.linear import linearize_one
 from sccli.kernels.compiled.measure import (
     measures_at,
     null_space_into,
-    platform_into,
+    platform_rows,
     platform_scratch,
 )
 
@@ -45,7 +45,8 @@ def evaluate(chains, u, q, tangent, w, scale, eta, js, d, d_pose, nu, theta, s_c
     x, nu_k, d_pose_k = np.empty(n + 1), np.empty(n + 1), np.empty((n, dof))
     eta_k, js_k, d_k = np.empty(n), np.empty(n), np.empty(n)
     theta_k, s_chain_k = np.empty(n), np.empty(n)
-    col_a, col_b, before, dp_hat = np.empty(n), np.empty(n), np.empty(n), np.empty((n, dof))
+    col_a, col_b, before, rows = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+    dp_hat = np.empty((n, dof))
     b, lu = platform_scratch(n, dof)
     for k in range(q.shape[0]):
         for i in range(n + 1):
@@ -53,9 +54,9 @@ def evaluate(chains, u, q, tangent, w, scale, eta, js, d, d_pose, nu, theta, s_c
         linearize_one(chains, u, x, eta_k, js_k, d_k, d_pose_k)
         null_space_into(js_k, d_k, before, nu_k)
         scalars[0, k], scalars[1, k] = measures_at(
-            d_pose_k, tangent, js_k, d_k, w, scale, theta_k, s_chain_k, col_a, col_b
+            d_pose_k, tangent, js_k, d_k, w, scale, theta_k, s_chain_k, col_a, col_b, rows
         )
-        scalars[2, k], scalars[3, k] = platform_into(d_pose_k, w, dp_hat, b, lu)
+        scalars[2, k], scalars[3, k] = platform_rows(d_pose_k, w, rows, dp_hat, b, lu)
         for i in range(n):
             eta[k, i], js[k, i], d[k, i] = eta_k[i], js_k[i], d_k[i]
             theta[k, i], s_chain[k, i] = theta_k[i], s_chain_k[i]
