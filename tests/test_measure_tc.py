@@ -1,7 +1,8 @@
 """The compiled measures' arithmetic shortcuts keep their results: the 2 x 2 determinant
-written out gives the elimination's bits, the Jacobi rotation's tangent annihilates the pair
-in either form, and the secular solve stops at its converged root (against 50-digit
-arithmetic, hexa-like clustered poles included)."""
+written out gives the elimination's bits, the Jacobi rotation annihilates the pair in every
+form, its convergence test of squares answers as the square roots', and the secular solve
+stops at its converged root (against 50-digit arithmetic, hexa-like clustered poles
+included)."""
 
 from __future__ import annotations
 
@@ -11,13 +12,15 @@ import numpy as np
 import pytest
 
 pytest.importorskip("numba")
-from sccli.kernels.compiled.linalg import determinant_2, determinant_in_place  # noqa: E402
-from sccli.kernels.compiled.measure import (  # noqa: E402
+from sccli.kernels.compiled.jacobi import (  # noqa: E402
     HIGH_SQUARE,
     LOW_SQUARE,
-    rotation_tangent,
-    sigma_min_diagonal,
+    ORTHOGONAL,
+    orthogonal,
+    rotation,
 )
+from sccli.kernels.compiled.linalg import determinant_2, determinant_in_place  # noqa: E402
+from sccli.kernels.compiled.measure import sigma_min_diagonal  # noqa: E402
 
 
 def test_the_written_out_2x2_determinant_is_the_eliminations_bit_for_bit():
@@ -41,33 +44,62 @@ def test_the_written_out_2x2_determinant_is_the_eliminations_bit_for_bit():
         assert math.copysign(1.0, got) == math.copysign(1.0, expect) or got != 0.0
 
 
-def _annihilated(alpha, beta, gamma, t):
-    """The dot product of the two columns after the rotation by ``t``, relative to the
-    columns' norms (exact arithmetic on the Gram entries in floats: ``(c^2 - s^2) gamma
-    + c s (alpha - beta)``)."""
-    c = 1.0 / math.sqrt(1.0 + t * t)
-    s = c * t
+def _annihilated(alpha, beta, gamma, c, s):
+    """The dot product of the two columns after the rotation ``(c, s)``, relative to the
+    columns' norms (from the Gram entries: ``(c^2 - s^2) gamma + c s (alpha - beta)``)."""
     return abs((c * c - s * s) * gamma + c * s * (alpha - beta)) / math.sqrt(alpha * beta)
 
 
-def test_the_rotation_tangent_annihilates_the_pair_in_both_forms():
-    """The direct form and the scale-free form (through ``zeta``, for squares that would
-    overflow or underflow) agree to a few ulps and make the pair orthogonal to rounding;
-    at equal norms the angle is 45 degrees (``|t| = 1``)."""
+def _reference(d, g):
+    """The textbook rotation through ``zeta = d / g`` (Golub and Van Loan, 8.5)."""
+    zeta = d / g
+    t = (1.0 if zeta >= 0 else -1.0) / (abs(zeta) + math.sqrt(1.0 + zeta * zeta))
+    c = 1.0 / math.sqrt(1.0 + t * t)
+    return c, c * t
+
+
+def test_the_rotation_is_orthogonal_and_annihilates_the_pair_in_every_form():
+    """The two-square-root form, the small-angle form (``c = 1``) and the scale-free form
+    (squares that would overflow or underflow) agree with the textbook rotation to a few
+    ulps, are orthogonal to rounding and make the pair orthogonal; at equal norms the angle
+    is 45 degrees."""
     rng = np.random.default_rng(4)
-    for _ in range(5000):
+    small = 0
+    for _ in range(6000):
         alpha, beta = rng.uniform(0.01, 2.0, 2)
         gamma = rng.uniform(-1, 1) * math.sqrt(alpha * beta) * 10.0 ** rng.uniform(-15, 0)
-        t = rotation_tangent(beta - alpha, 2.0 * gamma)
-        zeta = (beta - alpha) / (2.0 * gamma)
-        ref = (1.0 if zeta >= 0 else -1.0) / (abs(zeta) + math.sqrt(1.0 + zeta * zeta))
-        assert abs(t - ref) <= 4 * np.spacing(abs(ref))
-        assert _annihilated(alpha, beta, gamma, t) <= 1e-15
-        scale = 10.0 ** rng.choice([-200.0, 200.0])  # the scale-free branch
-        d, g = (beta - alpha) * scale, 2.0 * gamma * scale
-        assert not (LOW_SQUARE < abs(g) < HIGH_SQUARE and abs(d) < HIGH_SQUARE)
-        assert abs(rotation_tangent(d, g) - ref) <= 4 * np.spacing(abs(ref))
-    assert abs(rotation_tangent(0.0, 0.5)) == 1.0 and abs(rotation_tangent(0.0, -0.5)) == 1.0
+        d, g = beta - alpha, 2.0 * gamma
+        small += d * d + g * g == d * d
+        expect = _reference(d, g)
+        for scale in (1.0, 1e-200, 1e200):  # the last two: the scale-free branch
+            c, s = rotation(d * scale, g * scale)
+            if scale != 1.0:
+                assert not (LOW_SQUARE < abs(g * scale) < HIGH_SQUARE)
+            assert abs(c - expect[0]) <= 4 * np.spacing(1.0)
+            assert abs(s - expect[1]) <= 4 * np.spacing(abs(expect[1]))
+            assert abs(c * c + s * s - 1.0) <= 4 * np.spacing(1.0)
+            assert _annihilated(alpha, beta, gamma, c, s) <= 1e-15
+    assert small > 100  # the small-angle form was exercised
+    for g in (0.5, -0.5):
+        c, s = rotation(0.0, g)
+        assert abs(c - math.sqrt(0.5)) <= np.spacing(1.0) and abs(abs(s) - c) <= np.spacing(1.0)
+
+
+def test_the_convergence_test_of_squares_is_the_square_roots():
+    """``orthogonal`` compares squares inside its range and square roots outside: the
+    answer of ``|gamma| <= ORTHOGONAL sqrt(alpha beta)`` except within rounding of the
+    threshold, also for tiny and huge columns and ``gamma = 0``."""
+    rng = np.random.default_rng(6)
+    for _ in range(20000):
+        scale = 10.0 ** rng.uniform(-160, 160)
+        alpha, beta = rng.uniform(0.1, 2.0, 2) * scale
+        ratio = 10.0 ** rng.uniform(-18, -12)
+        gamma = rng.choice([-1, 1]) * ratio * math.sqrt(alpha) * math.sqrt(beta)
+        if abs(math.log10(ratio / ORTHOGONAL)) < 1e-9:
+            continue  # at the threshold: either answer is right
+        assert orthogonal(alpha, beta, gamma) == (ratio <= ORTHOGONAL)
+    assert orthogonal(1e-200, 1e-200, 0.0) and not orthogonal(1e-200, 1e-200, 1e-210)
+    assert orthogonal(1.0, 1.0, 0.0) and not orthogonal(1.0, 1.0, 1e-14)
 
 
 def _secular_cases(rng, count):

@@ -4,6 +4,7 @@
 * :mod:`~sccli.kernels.compiled.correct` - the Newton correctors of ``classify``'s tracer;
 * :mod:`~sccli.kernels.compiled.linear` - the linearization of :func:`sccli.core.sc.linearize`;
 * :mod:`~sccli.kernels.compiled.measure` - the measures of :func:`sccli.core.sc.measures`;
+* :mod:`~sccli.kernels.compiled.jacobi` - the platform measure's smallest singular value;
 * :mod:`~sccli.kernels.compiled.linalg` - Gaussian elimination (solve, determinant);
 * :mod:`~sccli.kernels.compiled.locate` - Brent's location loops of :mod:`sccli.core.locate`;
 * :mod:`~sccli.kernels.compiled.samples` - a run's samples evaluated in one pass;

@@ -8,6 +8,7 @@ import math
 import numpy as np
 from numba import njit
 
+from sccli.kernels.compiled.jacobi import sigma_min
 from sccli.kernels.compiled.linalg import determinant_2, determinant_in_place
 
 
@@ -182,86 +183,6 @@ def _sigma_min_2(a1, a2, b1, b2):
     top = 0.5 * (m11 + m22 + math.sqrt((m11 - m22) ** 2 + 4.0 * m12 * m12))
     det = (a1 * b2) ** 2 + (a2 * b1) ** 2 + (a1 * a2) ** 2
     return math.ldexp(math.sqrt(det / top), e)
-
-
-@njit(cache=True, error_model="numpy")
-def sigma_min(b):
-    """Smallest singular value of the ``(m, k)`` matrix ``b`` (``m >= k``; destroyed), by
-    one-sided Jacobi: columns are rotated until orthogonal, their norms are then the singular
-    values (accurate to about ``eps`` times the largest, as LAPACK's).
-
-    A sweep takes the pairs of columns in a round-robin order (:func:`round_robin`: rounds of
-    disjoint pairs), not row by row: the rotations of one round do not depend on each other,
-    so the processor overlaps their chains of divisions and square roots (6 x 6: 30% faster,
-    as many sweeps, the same accuracy; a parallel ordering converges as the cyclic one)."""
-    m, k = b.shape
-    even = k + k % 2  # an odd k plays against an absent column once a round
-    for _ in range(60):
-        rotated = False
-        for rnd in range(even - 1):
-            for j in range(even // 2):
-                p, r = round_robin(rnd, j, even)
-                if r >= k:
-                    continue
-                alpha, beta, gamma = 0.0, 0.0, 0.0
-                for i in range(m):
-                    alpha += b[i, p] * b[i, p]
-                    beta += b[i, r] * b[i, r]
-                    gamma += b[i, p] * b[i, r]
-                if gamma == 0.0 or abs(gamma) <= 1e-15 * math.sqrt(alpha * beta):
-                    continue
-                rotated = True
-                t = rotation_tangent(beta - alpha, 2.0 * gamma)
-                c = 1.0 / math.sqrt(1.0 + t * t)
-                s = c * t
-                for i in range(m):
-                    x, y = b[i, p], b[i, r]
-                    b[i, p] = c * x - s * y
-                    b[i, r] = s * x + c * y
-        if not rotated:
-            break
-    low = np.inf
-    for p in range(k):
-        total = 0.0
-        for i in range(m):
-            total += b[i, p] * b[i, p]
-        low = min(low, math.sqrt(total))
-    return low
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def rotation_tangent(d, g):
-    """``t = tan(phi)`` of the Jacobi rotation that makes two columns orthogonal, from the
-    difference of their squared norms ``d = beta - alpha`` and twice their dot product
-    ``g = 2 gamma != 0``: the smaller root of ``t^2 + 2 zeta t - 1 = 0``, ``zeta = d / g``,
-    written ``sign(d) g / (|d| + sqrt(d^2 + g^2))`` (one division and one square root fewer
-    than through ``zeta``: 7% of a 6 x 6 SVD). Squares that could overflow or underflow
-    take the scale-free form through ``zeta``. Any ``t`` gives an orthogonal rotation
-    (``c = 1 / sqrt(1 + t^2)``, ``s = c t``): the form sets the rounding of the angle only."""
-    if LOW_SQUARE < abs(g) < HIGH_SQUARE and abs(d) < HIGH_SQUARE:
-        return (g if d >= 0 else -g) / (abs(d) + math.sqrt(d * d + g * g))
-    zeta = d / g
-    return (1.0 if zeta >= 0 else -1.0) / (abs(zeta) + math.sqrt(1.0 + zeta * zeta))
-
-
-#: Magnitudes between which a square neither overflows nor loses precision to underflow.
-LOW_SQUARE, HIGH_SQUARE = 1e-150, 1e150
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def round_robin(rnd, j, even):
-    """Pair ``j`` (``0 <= j < even / 2``) of round ``rnd`` (``0 <= rnd < even - 1``) of a
-    round-robin tournament of ``even`` columns (the polygon method): ``(rnd, even - 1)`` and
-    ``rnd +- j`` modulo ``even - 1``; the pairs of a round are disjoint, and every pair of
-    columns meets once in the ``even - 1`` rounds. Returns ``(p, r)``, ``p < r``."""
-    if j == 0:
-        return rnd, even - 1
-    a, c = rnd + j, rnd - j  # modulo even - 1 by one test each (a division costs more)
-    if a >= even - 1:
-        a -= even - 1
-    if c < 0:
-        c += even - 1
-    return min(a, c), max(a, c)
 
 
 @njit(cache=True, error_model="numpy")
