@@ -134,3 +134,102 @@ def test_the_secular_solve_stops_at_its_root_to_50_digits():
         expect = float(mpmath.sqrt(min(mpmath.eigsy(m, eigvals_only=True))))
         got = sigma_min_diagonal(a, b)
         assert abs(got - expect) <= 1e-14 * expect, (a, b, got, expect)
+
+
+def _smooth_matrices(rng, count, k, low):
+    """``count`` nearby ``k x k`` matrices along a smooth path: ``U(t) diag(sigma(t)) V(t)^T``
+    with rotating ``U, V`` and the smallest singular value passing ``low`` times the largest
+    (a near-singular stretch), then a repeated column (exactly singular)."""
+    gen_u, gen_v = rng.normal(size=(2, k, k))
+    gen_u, gen_v = gen_u - gen_u.T, gen_v - gen_v.T  # skew: expm of t * gen is orthogonal
+    from scipy.linalg import expm
+
+    base_u, base_v = (np.linalg.qr(rng.normal(size=(k, k)))[0] for _ in range(2))
+    out = []
+    for t in np.linspace(0.0, 1.0, count):
+        sigma = np.linspace(2.0, 0.5, k)
+        sigma[-1] = max(low, abs(t - 0.5)) * 2.0
+        u, v = base_u @ expm(1e-2 * t * gen_u), base_v @ expm(1e-2 * t * gen_v)
+        out.append((u * sigma) @ v.T)
+    singular = out[-1].copy()
+    singular[:, -1] = singular[:, 0]
+    return out + [singular, out[0]]
+
+
+@pytest.mark.parametrize("k", [2, 3, 6])
+def test_the_warm_started_svd_is_lapacks_along_a_run(k):
+    """:func:`sigma_min_warm` along runs of nearby matrices (a near-singular stretch, an
+    exactly singular one, a zero matrix, a jump back to the start) against LAPACK to a few
+    ``eps`` of the largest singular value, as the cold :func:`sigma_min` is held, and to the
+    cold one to ``1e-14`` relative (the convergence test's class; plus rounding at an exactly
+    singular matrix); and started warm after its first matrix."""
+    from sccli.kernels.compiled.jacobi import COLD, sigma_min, sigma_min_warm, warm_scratch
+
+    rng = np.random.default_rng(k)
+    eps = np.finfo(float).eps
+    for low in (0.3, 1e-6, 1e-13):
+        run = _smooth_matrices(rng, 200, k, low)
+        run.insert(100, np.zeros((k, k)))  # no directions: the next starts cold
+        basis, state = warm_scratch(k, True)
+        b = np.empty((k, k))
+        warm_seen = 0
+        for a in run:
+            warm_seen += state[0] != COLD
+            got = sigma_min_warm(a, basis, b, state)
+            expect = np.linalg.svd(a, compute_uv=False)
+            cold = sigma_min(a.copy())
+            assert abs(got - expect[-1]) <= 8 * eps * max(expect[0], 1e-300), (a, got, expect)
+            assert abs(got - cold) <= 1e-14 * cold + 2 * eps * expect[0], (a, got, cold)
+        assert warm_seen >= len(run) - 3
+    # unrelated matrices, every third rank deficient (a repeated column: found by the test
+    # of the batch, a noise column of norm 1e-157 gave the next start a non-orthogonal basis)
+    basis, state = warm_scratch(k, True)
+    b = np.empty((k, k))
+    for j in range(300):
+        a = rng.normal(size=(k, k)) * 10.0 ** rng.uniform(-3, 3)
+        if j % 3 == 1:
+            a[:, -1] = a[:, 0]
+        got = sigma_min_warm(a, basis, b, state)
+        expect = np.linalg.svd(a, compute_uv=False)
+        assert abs(got - expect[-1]) <= 8 * eps * expect[0], (j, a, got, expect)
+
+
+def test_a_noise_column_near_underflow_starts_the_next_matrix_cold():
+    """The case the batch test found: Jacobi leaves a repeated column's remainder at norm
+    ~1e-157 (its square subnormal), which never passes the convergence test (60 sweeps) and
+    whose normalised direction is not orthogonal to the others; the next matrix must not
+    start from it (it gave 6.6e-17 for 0.22)."""
+    from sccli.kernels.compiled.jacobi import COLD, sigma_min_warm, warm_scratch
+
+    rng = np.random.default_rng(5)
+    rng.normal(size=(50, 2, 2)), rng.normal(size=(50, 3, 3))  # the batch test's draws
+    a = rng.normal(size=(50, 6, 6))
+    a[1, :, -1] = a[1, :, 0]
+    basis, state = warm_scratch(6, True)
+    b = np.empty((6, 6))
+    for j in (0, 1, 3):
+        got = sigma_min_warm(a[j], basis, b, state)
+        expect = np.linalg.svd(a[j], compute_uv=False)
+        assert abs(got - expect[-1]) <= 8 * np.finfo(float).eps * expect[0], j
+        if j == 1:
+            assert state[0] == COLD
+
+
+def test_the_warm_started_svd_against_50_digits():
+    """Near-singular 6 x 6 matrices along a run (sigma_min down to 1e-14 of the largest):
+    against 50-digit arithmetic (mpmath), to a few eps absolutely, as the cold one."""
+    import mpmath
+
+    from sccli.kernels.compiled.jacobi import sigma_min_warm, warm_scratch
+
+    mpmath.mp.dps = 50
+    rng = np.random.default_rng(31)
+    eps = np.finfo(float).eps
+    run = _smooth_matrices(rng, 41, 6, 1e-14)
+    basis, state = warm_scratch(6, True)
+    b = np.empty((6, 6))
+    for j, a in enumerate(run):
+        got = sigma_min_warm(a, basis, b, state)
+        if j % 4 == 0 or j in (20, 21):
+            exact = min(mpmath.svd_r(mpmath.matrix(a.tolist()), compute_uv=False))
+            assert abs(got - float(exact)) <= 8 * eps * 2.0, (j, got, float(exact))

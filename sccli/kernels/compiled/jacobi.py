@@ -28,8 +28,17 @@ LOW_PRODUCT, HIGH_PRODUCT = 1e-200, 1e200
 @njit(cache=True, error_model="numpy")
 def sigma_min(b):
     """Smallest singular value of the ``(m, k)`` matrix ``b`` (``m >= k``; destroyed), by
-    one-sided Jacobi: columns are rotated until orthogonal, their norms are then the singular
-    values (accurate to about ``eps`` times the largest, as LAPACK's).
+    one-sided Jacobi (:func:`sweeps`): the smallest norm of the orthogonalised columns."""
+    sweeps(b)
+    return smallest_norm(b)
+
+
+@njit(cache=True, error_model="numpy")
+def sweeps(b) -> bool:
+    """One-sided Jacobi on the ``(m, k)`` matrix ``b`` in place: columns are rotated until
+    orthogonal, their norms are then the singular values (accurate to about ``eps`` times
+    the largest, as LAPACK's). Returns whether every pair passed :func:`orthogonal` in the
+    last sweep (False after 60 sweeps without).
 
     A sweep takes the pairs of columns in a round-robin order (:func:`round_robin`: rounds of
     disjoint pairs), not row by row: the rotations of one round do not depend on each other,
@@ -58,13 +67,87 @@ def sigma_min(b):
                     b[i, p] = c * x - s * y
                     b[i, r] = s * x + c * y
         if not rotated:
-            break
+            return True
+    return False
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def smallest_norm(b):
+    """The smallest norm of the columns of ``b``."""
+    m, k = b.shape
     low = np.inf
     for p in range(k):
         total = 0.0
         for i in range(m):
             total += b[i, p] * b[i, p]
         low = min(low, math.sqrt(total))
+    return low
+
+
+#: States of a warm start (:func:`sigma_min_warm`): none yet (the next matrix starts cold),
+#: the basis holds the previous matrix's right singular vectors ``V``, or its left ones ``U``;
+#: ``NEVER``: every matrix starts cold (one-point calls).
+COLD, RIGHT, LEFT, NEVER = 0, 1, 2, -1
+
+
+@njit(cache=True, error_model="numpy")
+def warm_scratch(k, warm):
+    """``(basis (k, k), state (1,))`` for :func:`sigma_min_warm` (``warm`` False: NEVER)."""
+    state = np.full(1, COLD if warm else NEVER, dtype=np.int64)
+    return np.empty((k, k) if warm else (0, 0)), state
+
+
+@njit(cache=True, error_model="numpy")
+def sigma_min_warm(a, basis, b, state):
+    """:func:`sigma_min` of the square ``a (k, k)`` (kept) in a run of nearby matrices, started
+    from the previous one's singular vectors; ``b (k, k)``: scratch; ``basis, state``:
+    :func:`warm_scratch`, carried from one matrix to the next.
+
+    Jacobi's converged columns are ``U Sigma`` (of ``a W``) or ``V Sigma`` (of ``a^T W``):
+    normalised, they are the next matrix's start for free, orthonormal to the convergence
+    test (pairs at most ``ORTHOGONAL`` apart: no rotations accumulated, no drift). So the
+    matrices alternate: ``a V_prev`` (its columns give ``U``), then ``a^T U_prev`` (giving
+    ``V``), each nearly orthogonal already, as ``a`` moves little between samples (hexa:
+    3.8 sweeps and 30 rotations instead of 5.6 and 61). ``a Q`` with ``Q`` orthonormal to
+    ``delta`` has the singular values of ``a`` to a relative ``delta`` (the class of the
+    convergence test itself). The next matrix starts cold after 60 sweeps without
+    convergence, or where a column's squared norm is below :data:`LOW_PRODUCT` (its
+    direction is noise: a squared norm near underflow passes the test spuriously)."""
+    k = a.shape[0]
+    mode = state[0]
+    if mode == RIGHT:
+        for i in range(k):
+            for j in range(k):
+                acc = 0.0
+                for m in range(k):
+                    acc += a[i, m] * basis[m, j]
+                b[i, j] = acc
+    elif mode == LEFT:
+        for i in range(k):
+            for j in range(k):
+                acc = 0.0
+                for m in range(k):
+                    acc += a[m, i] * basis[m, j]
+                b[i, j] = acc
+    else:
+        for i in range(k):
+            for j in range(k):
+                b[i, j] = a[i, j]
+    converged = sweeps(b)
+    low = smallest_norm(b)
+    if mode == NEVER:
+        return low
+    nxt = (LEFT if mode != LEFT else RIGHT) if converged else COLD
+    for j in range(k):
+        total = 0.0
+        for i in range(k):
+            total += b[i, j] * b[i, j]
+        if not total >= LOW_PRODUCT:  # no reliable direction (its square underflowing)
+            nxt = COLD
+        norm = math.sqrt(total)
+        for i in range(k):
+            basis[i, j] = b[i, j] / norm
+    state[0] = nxt
     return low
 
 

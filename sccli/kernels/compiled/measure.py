@@ -8,7 +8,7 @@ import math
 import numpy as np
 from numba import njit
 
-from sccli.kernels.compiled.jacobi import sigma_min
+from sccli.kernels.compiled.jacobi import sigma_min, sigma_min_warm, warm_scratch
 from sccli.kernels.compiled.linalg import determinant_2, determinant_in_place
 
 
@@ -190,9 +190,11 @@ def platform(dp_hat, p, p_det):
     """The platform measures of :func:`sccli.core.platform.platform_measures` at ``N`` points from
     ``dp_hat (N, n, dof)``: ``p`` the smallest singular value, ``p_det`` the determinant when
     square; NaN where an entry is not finite (and ``p_det`` NaN unless ``n = dof``)."""
-    b, lu = platform_scratch(dp_hat.shape[1], dp_hat.shape[2])
+    n, dof = dp_hat.shape[1], dp_hat.shape[2]
+    b, lu = platform_scratch(n, dof)
+    basis, state = warm_scratch(n, n == dof)
     for k in range(dp_hat.shape[0]):
-        p[k], p_det[k] = _platform_of(dp_hat[k], b, lu)
+        p[k], p_det[k] = _platform_of(dp_hat[k], b, lu, basis, state)
 
 
 @njit(cache=True, error_model="numpy")
@@ -202,7 +204,7 @@ def platform_one(d_pose, w):
     :func:`sccli.core.platform.platform_matrix` is formed here)."""
     n, dof = d_pose.shape
     b, lu = platform_scratch(n, dof)
-    return platform_into(d_pose, w, np.empty((n, dof)), b, lu)
+    return platform_into(d_pose, w, np.empty((n, dof)), b, lu)  # cold: the one point alone
 
 
 @njit(cache=True, error_model="numpy")
@@ -227,24 +229,28 @@ def platform_into(d_pose, w, dp_hat, b, lu):
         row = max(math.sqrt(row), 1e-300)
         for j in range(dof):
             dp_hat[i, j] /= row
-    return _platform_of(dp_hat, b, lu)
+    basis, state = warm_scratch(n, False)
+    return _platform_of(dp_hat, b, lu, basis, state)
 
 
 @njit(cache=True, error_model="numpy")
-def platform_rows(d_pose, w, rows, dp_hat, b, lu):
+def platform_rows(d_pose, w, rows, dp_hat, b, lu, basis, state):
     """:func:`platform_into` with the weighted rows' norms ``rows (n,)`` known (from
-    :func:`measures_at`, the same operations: the same bits), not computed again."""
+    :func:`measures_at`, the same operations: the same bits), not computed again, and the
+    SVD warm-started from the previous point's (``basis, state``:
+    :func:`~sccli.kernels.compiled.jacobi.warm_scratch`), as :func:`platform`'s."""
     n, dof = d_pose.shape
     for i in range(n):
         for j in range(dof):
             dp_hat[i, j] = d_pose[i, j] / w[j] / rows[i]
-    return _platform_of(dp_hat, b, lu)
+    return _platform_of(dp_hat, b, lu, basis, state)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _platform_of(a, b, lu):
+def _platform_of(a, b, lu, basis, state):
     """``(p, p_det)`` of one row-normalised ``D_p phi`` ``a (n, dof)`` (see :func:`platform`);
-    ``b, lu``: :func:`platform_scratch` (``a`` is copied into them)."""
+    ``b, lu``: :func:`platform_scratch` (``a`` is copied into them); ``basis, state``: the
+    warm start of a square ``a`` (:func:`~sccli.kernels.compiled.jacobi.sigma_min_warm`)."""
     n, dof = a.shape
     zero = 0.0
     for i in range(n):
@@ -252,15 +258,15 @@ def _platform_of(a, b, lu):
             zero += 0.0 * a[i, j]  # NaN if any entry is not finite
     if zero != 0.0:
         return np.nan, np.nan
-    for i in range(n):
-        for j in range(dof):
-            if n >= dof:
-                b[i, j] = a[i, j]
-            else:
-                b[j, i] = a[i, j]
-    p = sigma_min(b)
     if n != dof:
-        return p, np.nan
+        for i in range(n):
+            for j in range(dof):
+                if n >= dof:
+                    b[i, j] = a[i, j]
+                else:
+                    b[j, i] = a[i, j]
+        return sigma_min(b), np.nan
+    p = sigma_min_warm(a, basis, b, state)
     if n == 2:
         return p, determinant_2(a[0, 0], a[0, 1], a[1, 0], a[1, 1])
     for i in range(n):

@@ -10,6 +10,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from sccli.kernels.compiled.jacobi import warm_scratch
 from sccli.kernels.compiled.linear import linearize_one
 from sccli.kernels.compiled.measure import (
     measures_at,
@@ -48,6 +49,7 @@ def evaluate(chains, u, q, tangent, w, scale, eta, js, d, d_pose, nu, theta, s_c
     col_a, col_b, before, rows = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
     dp_hat = np.empty((n, dof))
     b, lu = platform_scratch(n, dof)
+    basis, state = warm_scratch(n, n == dof)  # the SVD started from the previous sample's
     for k in range(q.shape[0]):
         for i in range(n + 1):
             x[i] = q[k, i]
@@ -56,7 +58,7 @@ def evaluate(chains, u, q, tangent, w, scale, eta, js, d, d_pose, nu, theta, s_c
         scalars[0, k], scalars[1, k] = measures_at(
             d_pose_k, tangent, js_k, d_k, w, scale, theta_k, s_chain_k, col_a, col_b, rows
         )
-        scalars[2, k], scalars[3, k] = platform_rows(d_pose_k, w, rows, dp_hat, b, lu)
+        scalars[2, k], scalars[3, k] = platform_rows(d_pose_k, w, rows, dp_hat, b, lu, basis, state)
         for i in range(n):
             eta[k, i], js[k, i], d[k, i] = eta_k[i], js_k[i], d_k[i]
             theta[k, i], s_chain[k, i] = theta_k[i], s_chain_k[i]
