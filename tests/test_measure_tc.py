@@ -156,14 +156,22 @@ def _smooth_matrices(rng, count, k, low):
     return out + [singular, out[0]]
 
 
-@pytest.mark.parametrize("k", [2, 3, 6])
+@pytest.mark.parametrize("k", [2, 3, 4, 6])
 def test_the_warm_started_svd_is_lapacks_along_a_run(k):
     """:func:`sigma_min_warm` along runs of nearby matrices (a near-singular stretch, an
     exactly singular one, a zero matrix, a jump back to the start) against LAPACK to a few
     ``eps`` of the largest singular value, as the cold :func:`sigma_min` is held, and to the
     cold one to ``1e-14`` relative (the convergence test's class; plus rounding at an exactly
-    singular matrix); and started warm after its first matrix."""
-    from sccli.kernels.compiled.jacobi import COLD, sigma_min, sigma_min_warm, warm_scratch
+    singular matrix); and started warm after its first matrix (2 x 2: always cold, the
+    cold bits)."""
+    from sccli.kernels.compiled.jacobi import (
+        LEFT,
+        RIGHT,
+        WARM_MIN,
+        sigma_min,
+        sigma_min_warm,
+        warm_scratch,
+    )
 
     rng = np.random.default_rng(k)
     eps = np.finfo(float).eps
@@ -174,13 +182,14 @@ def test_the_warm_started_svd_is_lapacks_along_a_run(k):
         b = np.empty((k, k))
         warm_seen = 0
         for a in run:
-            warm_seen += state[0] != COLD
+            warm_seen += state[0] in (RIGHT, LEFT)
             got = sigma_min_warm(a, basis, b, state)
             expect = np.linalg.svd(a, compute_uv=False)
             cold = sigma_min(a.copy())
             assert abs(got - expect[-1]) <= 8 * eps * max(expect[0], 1e-300), (a, got, expect)
             assert abs(got - cold) <= 1e-14 * cold + 2 * eps * expect[0], (a, got, cold)
-        assert warm_seen >= len(run) - 3
+            assert got == cold or k >= WARM_MIN
+        assert warm_seen >= len(run) - 3 if k >= WARM_MIN else warm_seen == 0
     # unrelated matrices, every third rank deficient (a repeated column: found by the test
     # of the batch, a noise column of norm 1e-157 gave the next start a non-orthogonal basis)
     basis, state = warm_scratch(k, True)

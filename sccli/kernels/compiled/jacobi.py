@@ -90,9 +90,17 @@ def smallest_norm(b):
 COLD, RIGHT, LEFT, NEVER = 0, 1, 2, -1
 
 
+#: Fewest columns for which a warm start pays (smooth runs of 10,000 matrices: 2 x 2 cold
+#: 0.47 ms, warm 0.90 ms, its one rotation cheaper than the product; 3 x 3 2.7 / 2.4 ms;
+#: 4 x 4 4.3 / 3.4 ms; the hexa's 6 x 6 ~12.5 / 9.4 ms).
+WARM_MIN = 3
+
+
 @njit(cache=True, error_model="numpy")
 def warm_scratch(k, warm):
-    """``(basis (k, k), state (1,))`` for :func:`sigma_min_warm` (``warm`` False: NEVER)."""
+    """``(basis (k, k), state (1,))`` for :func:`sigma_min_warm` (``warm`` False or fewer
+    than :data:`WARM_MIN` columns: NEVER, every matrix cold)."""
+    warm = warm and k >= WARM_MIN
     state = np.full(1, COLD if warm else NEVER, dtype=np.int64)
     return np.empty((k, k) if warm else (0, 0)), state
 
