@@ -242,3 +242,17 @@ def test_the_warm_started_svd_against_50_digits():
         if j % 4 == 0 or j in (20, 21):
             exact = min(mpmath.svd_r(mpmath.matrix(a.tolist()), compute_uv=False))
             assert abs(got - float(exact)) <= 8 * eps * 2.0, (j, got, float(exact))
+
+
+def test_the_scalar_2x2_svd_is_the_array_ones_bit_for_bit():
+    """``sigma_min_2`` (scalars) against :func:`sigma_min` on the same 2 x 2 matrices:
+    random, spread scales, a repeated column, orthogonal columns, zeros."""
+    from sccli.kernels.compiled.jacobi import sigma_min, sigma_min_2
+
+    rng = np.random.default_rng(22)
+    cases = list(rng.normal(size=(3000, 2, 2)) * 10.0 ** rng.uniform(-160, 160, (3000, 1, 1)))
+    col = rng.normal(size=2)
+    cases += [np.stack([col, col], axis=1), np.array([[1.0, 0.0], [0.0, 2.0]]), np.zeros((2, 2))]
+    for a in cases:
+        expect = sigma_min(a.copy())
+        assert sigma_min_2(a[0, 0], a[1, 0], a[0, 1], a[1, 1]) == expect, a

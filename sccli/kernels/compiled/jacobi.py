@@ -72,6 +72,24 @@ def sweeps(b) -> bool:
 
 
 @njit(cache=True, error_model="numpy", inline="always")
+def sigma_min_2(x0, x1, y0, y1):
+    """:func:`sigma_min` of the 2 x 2 matrix of columns ``x, y`` written on scalars: the
+    operations of :func:`sweeps` (one pair, ``0.0 +`` included) and :func:`smallest_norm`,
+    so the same bits, without arrays or calls (the five-bar's platform measure)."""
+    for _ in range(60):
+        alpha = (0.0 + x0 * x0) + x1 * x1
+        beta = (0.0 + y0 * y0) + y1 * y1
+        gamma = (0.0 + x0 * y0) + x1 * y1
+        if orthogonal(alpha, beta, gamma):
+            break
+        c, s = rotation(beta - alpha, 2.0 * gamma)
+        x0, y0 = c * x0 - s * y0, s * x0 + c * y0
+        x1, y1 = c * x1 - s * y1, s * x1 + c * y1
+    low = min(np.inf, math.sqrt((0.0 + x0 * x0) + x1 * x1))
+    return min(low, math.sqrt((0.0 + y0 * y0) + y1 * y1))
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def smallest_norm(b):
     """The smallest norm of the columns of ``b``."""
     m, k = b.shape

@@ -8,7 +8,13 @@ import math
 import numpy as np
 from numba import njit
 
-from sccli.kernels.compiled.jacobi import NEVER, sigma_min, sigma_min_warm, warm_scratch
+from sccli.kernels.compiled.jacobi import (
+    NEVER,
+    sigma_min,
+    sigma_min_2,
+    sigma_min_warm,
+    warm_scratch,
+)
 from sccli.kernels.compiled.linalg import determinant_2, determinant_in_place
 
 
@@ -258,6 +264,9 @@ def _platform_of(a, b, lu, basis, state):
             zero += 0.0 * a[i, j]  # NaN if any entry is not finite
     if zero != 0.0:
         return np.nan, np.nan
+    if n == 2 and dof == 2:
+        p = sigma_min_2(a[0, 0], a[1, 0], a[0, 1], a[1, 1])
+        return p, determinant_2(a[0, 0], a[0, 1], a[1, 0], a[1, 1])
     if n != dof or state[0] == NEVER:
         for i in range(n):
             for j in range(dof):
@@ -270,8 +279,6 @@ def _platform_of(a, b, lu, basis, state):
             return p, np.nan
     else:
         p = sigma_min_warm(a, basis, b, state)
-    if n == 2:
-        return p, determinant_2(a[0, 0], a[0, 1], a[1, 0], a[1, 1])
     for i in range(n):
         for j in range(n):
             lu[i, j] = a[i, j]
