@@ -15,11 +15,6 @@ from sccli.kernels import policy
 
 #: Fewest points for which the compiled batch beats numpy's batched calls.
 MIN_POINTS = 64
-#: Numbers the compiled RK4 loop records per chain and sample
-#: (:data:`sccli.kernels.compiled.field.RECORD`, without importing numba here).
-RECORD = 6
-#: No records (:func:`evaluate`).
-_NO_RECORD = np.empty((0, 1, RECORD))
 #: Models of the last mechanisms and paths linearized, by identity (kept alive with them).
 _MODELS: dict = {}
 
@@ -52,15 +47,10 @@ def linearize(mechanism, path, q):
     return linearization(m, mechanism, path, q)
 
 
-def evaluate(mechanism, path, q, records=None):
+def evaluate(mechanism, path, q):
     """:func:`sccli.core.sc.linearize` of the samples ``q (N, n+1)`` with their ``nu`` and
     :func:`sccli.core.sc.measures` computed in the same compiled pass (the Linearization's
-    ``known_nu`` and ``known_measures``), or None (as :func:`linearize`).
-
-    ``records``: ``(rec (M, n, RECORD), first, last)``, what the compiled RK4 loop computed
-    at the samples ``first <= k < last`` (row ``k - first`` of ``rec``;
-    :class:`sccli.kernels.integrate.CompiledChunks`), used there instead of computing it
-    again (the same numbers)."""
+    ``known_nu`` and ``known_measures``), or None (as :func:`linearize`)."""
     q = np.asarray(q, dtype=float)
     if not loaded() or q.ndim != 2:
         return None
@@ -73,10 +63,9 @@ def evaluate(mechanism, path, q, records=None):
     eta, js, d = np.empty((count, n)), np.empty((count, n)), np.empty((count, n))
     d_pose, nu = np.empty((count, n, dof)), np.empty((count, n + 1))
     theta, s_chain, scalars = np.empty((count, n)), np.empty((count, n)), np.empty((4, count))
-    rec, first, last = (_NO_RECORD, 0, 0) if records is None else records
     compiled_evaluate(
         m.chains, m.u, np.ascontiguousarray(q), m.tangent, m.weights, m.scale, eta, js, d,
-        d_pose, nu, theta, s_chain, scalars, rec.reshape(-1, n, RECORD), first, last,
+        d_pose, nu, theta, s_chain, scalars,
     )  # fmt: skip
     known = sc.Measures(theta, None, s_chain, *scalars)
     tangent = np.broadcast_to(m.tangent, (count, dof))

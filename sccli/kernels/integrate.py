@@ -28,16 +28,10 @@ _MESSAGES = {1: "float division by zero", 2: "math domain error"}
 class CompiledChunks:
     """An iterator of ``(t, q)`` sample chunks, consecutive and not overlapping (the first
     starts with ``q0``); ``status`` and ``message`` are final once it is exhausted
-    (``completed``, ``stopped`` or ``failed``, as :class:`~sccli.motion.integrate.Integration`).
-
-    ``records``: for the chunk last yielded, ``(rec, count)``: what the RK4 loop's first
-    stage computed at its first ``count`` samples (all but the last, whose step is the next
-    chunk's first), ``rec (count + 1, n, RECORD)`` (see
-    :func:`sccli.kernels.batched.evaluate`); overwritten by the next chunk."""
+    (``completed``, ``stopped`` or ``failed``, as :class:`~sccli.motion.integrate.Integration`)."""
 
     def __init__(self, m, prof, q0, run, stop, progress, chunk):
         self.status, self.message = "completed", "completed"
-        self.records = None
         self._it = self._run(m, prof, q0, run, stop, progress, chunk)
 
     def __iter__(self):
@@ -52,17 +46,11 @@ class CompiledChunks:
         state = np.array([float(x) for x in q0])
         k = 0
         first = 0  # the first chunk also holds q0 (its row 0)
-        # one record buffer for every chunk: a chunk's records are read before the next
-        records = np.empty((min(chunk, n_steps) + 1, m.n, compiled.RECORD))
         while True:
             buf = np.empty((min(chunk - 1 + first, n_steps - k) + 1, len(state)))
             buf[0] = state
-            rec = records[: len(buf)]
-            j, code = compiled.rk4(
-                m.chains, m.u, gain, prof, run.normalize, lo, hi, h, k, buf, rec
-            )  # fmt: skip
+            j, code = compiled.rk4(m.chains, m.u, gain, prof, run.normalize, lo, hi, h, k, buf)
             if j or not first:
-                self.records = (rec[first : j + 1], j - first)  # rows of the steps taken
                 yield h * np.arange(k + first, k + j + 1), buf[first : j + 1]
             k, state, first = k + j, buf[j].copy(), 1
             if progress is not None:

@@ -126,7 +126,7 @@ def track_stream(
         if tail is not None:  # the last two samples of the previous chunk, then this one's
             t, q = np.concatenate([tail.t, t]), np.concatenate([tail.q, q])
         old = 0 if tail is None else len(tail.t)
-        lin = _evaluate(mechanism, path, q, _records(chunks, old))
+        lin = _evaluate(mechanism, path, q)
         m = sc.measures(lin)
         low = np.flatnonzero(m.nu[old:] < tol)
         if len(low):  # reached a Type B point: the trajectory ends there
@@ -293,23 +293,11 @@ def _record_rate(lin, b, gain, normalize) -> np.ndarray:
         return out
 
 
-def _evaluate(mechanism, path, q, records=None) -> sc.Linearization:
+def _evaluate(mechanism, path, q) -> sc.Linearization:
     """The samples' linearization, with their ``nu`` and measures when the compiled kernels
-    evaluate them in one pass (:func:`sccli.kernels.batched.evaluate`, with what the
-    compiled RK4 loop recorded at them, ``records``)."""
-    lin = evaluate(mechanism, path, q, records)
+    evaluate them in one pass (:func:`sccli.kernels.batched.evaluate`)."""
+    lin = evaluate(mechanism, path, q)
     return sc.linearize(mechanism, path, q) if lin is None else lin
-
-
-def _records(chunks, old: int):
-    """What the compiled RK4 loop recorded at the chunk's samples, as
-    :func:`sccli.kernels.batched.evaluate` takes it: its rows follow the ``old`` samples of
-    the previous chunk; None for chunks of the float loops."""
-    records = getattr(chunks, "records", None)
-    if records is None:
-        return None
-    rec, count = records
-    return rec, old, old + count
 
 
 def _take(lin: sc.Linearization, k) -> sc.Linearization:

@@ -21,7 +21,6 @@ from sccli.kernels.compiled.field import (
     DOMAIN,
     NONFINITE,
     OK,
-    RECORD,
     STOPPED,
     finite,
     point,
@@ -45,7 +44,7 @@ from sccli.kernels.compiled.measure import (
 )
 
 __all__ = [
-    "DIVISION", "DOMAIN", "NONFINITE", "OK", "RECORD", "STOPPED", "bordered_newton", "determinant",
+    "DIVISION", "DOMAIN", "NONFINITE", "OK", "STOPPED", "bordered_newton", "determinant",
     "evaluate_one",
     "finite", "linearize", "linearize_one", "measures_diagonal", "measures_one", "newton",
     "null_space_one", "platform", "platform_one", "point", "profile", "profiles", "rate",

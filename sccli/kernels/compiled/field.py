@@ -19,8 +19,6 @@ from numba import njit
 from sccli.kernels.model import ARM, HALF_ROD2, PRISMATIC
 
 OK, DIVISION, DOMAIN, NONFINITE, STOPPED = 0, 1, 2, 3, 4
-#: Numbers :func:`rk4` records per chain and sample: ``rx, ry, rz, eta, j_s, d``.
-RECORD = 6
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -140,13 +138,8 @@ def finite(q) -> bool:
 
 
 @njit(cache=True, error_model="numpy")
-def rk4(chains, u, gain, prof, normalize, lo, hi, h, k0, buf, rec):
+def rk4(chains, u, gain, prof, normalize, lo, hi, h, k0, buf):
     """RK4 steps ``k0 .. k0 + len(buf) - 2`` from the state ``buf[0]``, writing ``buf[j + 1]``.
-
-    ``rec (len(buf), n, RECORD)`` (or ``(0, n, RECORD)``: none) receives what the first stage
-    of step ``j`` computed at the sample ``buf[j]``, chain by chain: ``r`` (the rod vector),
-    ``eta``, ``j_s``, ``d`` (:func:`chain`), so that the samples' pass need not compute it
-    again (:func:`sccli.kernels.compiled.samples.evaluate`); rows ``j`` of the steps taken.
 
     Each stage evaluates the SC field ``f(t, y)``: :data:`DOMAIN` on a non-finite ``y``, else
     :func:`point` and :func:`rate` with ``b = profile(t)``. The four stages are written out
@@ -160,7 +153,6 @@ def rk4(chains, u, gain, prof, normalize, lo, hi, h, k0, buf, rec):
     n1 = buf.shape[1]
     h2, h6 = 0.5 * h, h / 6.0
     n = n1 - 1
-    keep = rec.shape[0] > 0
     eta, js, d = np.zeros(n), np.zeros(n), np.zeros(n)
     work = np.zeros((5, n1))
     s1, s2, s3, s4 = np.zeros(n1), np.zeros(n1), np.zeros(n1), np.zeros(n1)
@@ -172,13 +164,7 @@ def rk4(chains, u, gain, prof, normalize, lo, hi, h, k0, buf, rec):
         code = OK if finite(q) else DOMAIN
         b_mid = profile(prof, t + h2)  # b of the two middle stages, once
         if code == OK:
-            if keep:
-                for i in range(n):
-                    rx, ry, rz, eta[i], js[i], d[i] = chain(chains, u, q[0], q[1 + i], i)
-                    rec[j, i, 0], rec[j, i, 1], rec[j, i, 2] = rx, ry, rz
-                    rec[j, i, 3], rec[j, i, 4], rec[j, i, 5] = eta[i], js[i], d[i]
-            else:
-                point(chains, u, q, eta, js, d)
+            point(chains, u, q, eta, js, d)
             code = rate(eta, js, d, gain, profile(prof, t), normalize, work, s1)
         if code != OK:
             return j, code

@@ -17,32 +17,25 @@ def linearize_one(chains, u, q, eta, js, d, d_pose):
     into ``d_pose (n, dof)``: the rod vector ``r_i`` (its first ``dof`` components) on a
     point platform, ``(r_i, (R a_i) x r_i)`` on a pose platform (planar: the z component
     of the cross product; :mod:`sccli.mechanisms.platforms`)."""
+    dof = d_pose.shape[1]
     for i in range(chains.shape[0]):  # no row view: a view per chain costs more than the rest
         rx, ry, rz, eta[i], js[i], d[i] = chain(chains, u, q[0], q[1 + i], i)
-        pose_row(chains, i, rx, ry, rz, d_pose)
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def pose_row(chains, i, rx, ry, rz, d_pose):
-    """Row ``i`` of ``D_p phi`` on the twist from chain ``i``'s rod vector ``r`` (see
-    :func:`linearize_one`)."""
-    dof = d_pose.shape[1]
-    if chains[i, POSE] == 0.0:
-        d_pose[i, 0] = rx
-        if dof > 1:
-            d_pose[i, 1] = ry
-        if dof > 2:
-            d_pose[i, 2] = rz
-        return
-    lx, ly, lz = chains[i, 15], chains[i, 16], chains[i, 17]
-    if dof == 3:  # planar pose: (rx, ry, lever x r)
-        d_pose[i, 0], d_pose[i, 1] = rx, ry
-        d_pose[i, 2] = lx * ry - ly * rx
-    else:
-        d_pose[i, 0], d_pose[i, 1], d_pose[i, 2] = rx, ry, rz
-        d_pose[i, 3] = ly * rz - lz * ry
-        d_pose[i, 4] = lz * rx - lx * rz
-        d_pose[i, 5] = lx * ry - ly * rx
+        if chains[i, POSE] == 0.0:
+            d_pose[i, 0] = rx
+            if dof > 1:
+                d_pose[i, 1] = ry
+            if dof > 2:
+                d_pose[i, 2] = rz
+            continue
+        lx, ly, lz = chains[i, 15], chains[i, 16], chains[i, 17]
+        if dof == 3:  # planar pose: (rx, ry, lever x r)
+            d_pose[i, 0], d_pose[i, 1] = rx, ry
+            d_pose[i, 2] = lx * ry - ly * rx
+        else:
+            d_pose[i, 0], d_pose[i, 1], d_pose[i, 2] = rx, ry, rz
+            d_pose[i, 3] = ly * rz - lz * ry
+            d_pose[i, 4] = lz * rx - lx * rz
+            d_pose[i, 5] = lx * ry - ly * rx
 
 
 @njit(cache=True, error_model="numpy")

@@ -11,7 +11,7 @@ import numpy as np
 from numba import njit
 
 from sccli.kernels.compiled.jacobi import warm_scratch
-from sccli.kernels.compiled.linear import linearize_one, pose_row
+from sccli.kernels.compiled.linear import linearize_one
 from sccli.kernels.compiled.measure import (
     measures_at,
     null_space_into,
@@ -21,25 +21,7 @@ from sccli.kernels.compiled.measure import (
 
 
 @njit(cache=True, error_model="numpy")
-def evaluate(
-    chains,
-    u,
-    q,
-    tangent,
-    w,
-    scale,
-    eta,
-    js,
-    d,
-    d_pose,
-    nu,
-    theta,
-    s_chain,
-    scalars,
-    rec,
-    first,
-    last,
-):
+def evaluate(chains, u, q, tangent, w, scale, eta, js, d, d_pose, nu, theta, s_chain, scalars):
     """Everything of :func:`~sccli.kernels.compiled.linear.evaluate_one` at ``N`` samples.
 
     Parameters
@@ -57,11 +39,6 @@ def evaluate(
         Out: the per-chain measures.
     scalars : ndarray, shape (4, N)
         Out: the measures ``s``, ``nu``, ``p``, ``p_det``.
-    rec : ndarray, shape (M, n, RECORD)
-        What the RK4 loop's first stage computed at the samples ``first <= k < last`` (row
-        ``k - first``; :func:`~sccli.kernels.compiled.field.rk4`): used there instead of
-        computing it again (the same function: the same bits).
-    first, last : int
     """
     n, dof = chains.shape[0], len(tangent)
     # one point's arrays as scratch, copied out: a view per sample (q[k], eta[k], ...) would
@@ -76,13 +53,7 @@ def evaluate(
     for k in range(q.shape[0]):
         for i in range(n + 1):
             x[i] = q[k, i]
-        if first <= k < last:
-            r = k - first
-            for i in range(n):
-                eta_k[i], js_k[i], d_k[i] = rec[r, i, 3], rec[r, i, 4], rec[r, i, 5]
-                pose_row(chains, i, rec[r, i, 0], rec[r, i, 1], rec[r, i, 2], d_pose_k)
-        else:
-            linearize_one(chains, u, x, eta_k, js_k, d_k, d_pose_k)
+        linearize_one(chains, u, x, eta_k, js_k, d_k, d_pose_k)
         null_space_into(js_k, d_k, before, nu_k)
         scalars[0, k], scalars[1, k] = measures_at(
             d_pose_k, tangent, js_k, d_k, w, scale, theta_k, s_chain_k, col_a, col_b, rows
