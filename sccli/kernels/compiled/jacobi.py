@@ -170,9 +170,9 @@ def sigma_min_warm(a, basis, b, state):
             total += b[i, j] * b[i, j]
         if not total >= LOW_PRODUCT:  # no reliable direction (its square underflowing)
             nxt = COLD
-        norm = math.sqrt(total)
+        inv = 1.0 / math.sqrt(total)  # a multiplication per entry: a start needs no more
         for i in range(k):
-            basis[i, j] = b[i, j] / norm
+            basis[i, j] = b[i, j] * inv
     state[0] = nxt
     return low
 
