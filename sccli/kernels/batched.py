@@ -19,7 +19,9 @@ MIN_POINTS = 64
 _MODELS: dict = {}
 
 
-def _model(mechanism, path):
+def cached_model(mechanism, path):
+    """:func:`sccli.kernels.model.model` of ``mechanism`` on ``path``, kept for the next call
+    with the same objects (hexa: 0.27 ms a model)."""
     from sccli.kernels.model import model
 
     key = (id(mechanism), id(path))
@@ -33,7 +35,7 @@ def _model(mechanism, path):
 def loaded_model(mechanism, path):
     """The compiled kernels' :class:`~sccli.kernels.model.Model` of ``mechanism`` on ``path``,
     or None (numba not loaded, or a mechanism or path they do not cover)."""
-    return _model(mechanism, path) if loaded() else None
+    return cached_model(mechanism, path) if loaded() else None
 
 
 def linearize(mechanism, path, q):
@@ -54,7 +56,7 @@ def evaluate(mechanism, path, q):
     q = np.asarray(q, dtype=float)
     if not loaded() or q.ndim != 2:
         return None
-    m = _model(mechanism, path)
+    m = cached_model(mechanism, path)
     if m is None:
         return None
     from sccli.kernels.compiled.samples import evaluate as compiled_evaluate

@@ -10,7 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from sccli.kernels.model import model, packed_profile
+from sccli.kernels.batched import cached_model
+from sccli.kernels.model import packed_profile
 from sccli.motion.integrate import Integration, steps
 
 #: Seconds a float-loop run costs per RK4 step and chain (measured; for the policy): the
@@ -106,7 +107,7 @@ def compiled_rk4_chunks(mechanism, path, q0, run, stop=None, progress=None, chun
 
     if run.integrator != "rk4":
         return None
-    m, prof = model(mechanism, path), packed_profile(run.b)
+    m, prof = cached_model(mechanism, path), packed_profile(run.b)
     if m is None or prof is None or not use_compiled(numpy_seconds(mechanism, path, run)):
         return None
     return CompiledChunks(m, prof, q0, run, stop, progress, chunk)

@@ -105,8 +105,11 @@ def track_stream(
     -------
     TrackRun
     """
-    f = closed_loop(mechanism, path, run.b, run.gain, run.normalize, fast)
-    branch = _branch_run(mechanism, path, q0, run, f, progress, tol, chunk, fast)
+
+    def field():  # the float loops' field, built only where one runs (hexa: 0.7 ms)
+        return closed_loop(mechanism, path, run.b, run.gain, run.normalize, fast)
+
+    branch = _branch_run(mechanism, path, q0, run, field, progress, tol, chunk, fast)
     if branch is not None:
         chunks = branch.chunks
     else:  # the compiled RK4 where it covers the mechanism and wins, else the float loop
@@ -116,7 +119,7 @@ def track_stream(
         )
         if chunks is None:
             chunks = CHUNKED[run.integrator](
-                f, q0, run.duration, run.rate, stop, progress, chunk=chunk, rtol=run.rtol,
+                field(), q0, run.duration, run.rate, stop, progress, chunk=chunk, rtol=run.rtol,
                 atol=run.atol,
             )  # fmt: skip
     periods = periods_of(mechanism, path)
@@ -199,9 +202,10 @@ def branching(run) -> bool:
     return any(c != "stall" for c in getattr(run, "branch", ("stall",)))
 
 
-def _branch_run(mechanism, path, q0, run, f, progress, tol, chunk, fast=True):
+def _branch_run(mechanism, path, q0, run, field, progress, tol, chunk, fast=True):
     """The whole run with its branch passages (:func:`branching`, a :class:`_Branched`), or
-    None when it has none. A passage resumes with the float field after a compiled run."""
+    None when it has none. A passage resumes with the float field after a compiled run;
+    ``field()`` builds the float loop's field where no compiled run covers it."""
     if not branching(run):
         return None
     from sccli.branches.passage import pass_branches
@@ -210,7 +214,7 @@ def _branch_run(mechanism, path, q0, run, f, progress, tol, chunk, fast=True):
     sol = compiled_rk4(mechanism, path, q0, run, _range_stop(path), progress) if fast else None
     if sol is None:
         sol = integrate(
-            f, q0, run.duration, run.rate, _range_stop(path), progress, rtol=run.rtol,
+            field(), q0, run.duration, run.rate, _range_stop(path), progress, rtol=run.rtol,
             atol=run.atol,
         )  # fmt: skip
     resume = _resumer(mechanism, path, run, integrate, fast)
