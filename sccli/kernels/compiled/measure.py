@@ -42,16 +42,11 @@ def measures_at(d_pose, tangent, j_s, d_theta, w, scale, theta, s_chain, col_a, 
     for j in range(dof):
         speed += (tangent[j] * w[j]) ** 2
     speed = max(math.sqrt(speed), 1e-300)
-    unit = unit_weights(w)
     top = 0.0
     for i in range(n):
         row = 0.0
-        if unit:  # x / 1.0 is x: the same bits without the divisions
-            for j in range(dof):
-                row += d_pose[i, j] ** 2
-        else:
-            for j in range(dof):
-                row += (d_pose[i, j] / w[j]) ** 2
+        for j in range(dof):
+            row += (d_pose[i, j] / w[j]) ** 2
         row = max(math.sqrt(row), 1e-300)
         rows[i] = row
         js_hat = j_s[i] / (row * speed)
@@ -189,12 +184,7 @@ def _sigma_min_2(a1, a2, b1, b2):
     big = max(abs(a1), abs(a2), abs(b1), abs(b2))
     if big == 0.0:
         return 0.0
-    e = 0 if 0.5 <= big < 1.0 else math.frexp(big)[1]  # the exponent without a call (most)
-    if e == 0:
-        m11, m22, m12 = a1 * a1 + b1 * b1, a2 * a2 + b2 * b2, b1 * b2
-        top = 0.5 * (m11 + m22 + math.sqrt((m11 - m22) ** 2 + 4.0 * m12 * m12))
-        det = (a1 * b2) ** 2 + (a2 * b1) ** 2 + (a1 * a2) ** 2
-        return math.sqrt(det / top)
+    e = math.frexp(big)[1]
     a1, a2, b1, b2 = math.ldexp(a1, -e), math.ldexp(a2, -e), math.ldexp(b1, -e), math.ldexp(b2, -e)
     m11, m22, m12 = a1 * a1 + b1 * b1, a2 * a2 + b2 * b2, b1 * b2
     top = 0.5 * (m11 + m22 + math.sqrt((m11 - m22) ** 2 + 4.0 * m12 * m12))
@@ -257,24 +247,10 @@ def platform_rows(d_pose, w, rows, dp_hat, b, lu, basis, state):
     SVD warm-started from the previous point's (``basis, state``:
     :func:`~sccli.kernels.compiled.jacobi.warm_scratch`), as :func:`platform`'s."""
     n, dof = d_pose.shape
-    unit = unit_weights(w)
     for i in range(n):
-        if unit:  # x / 1.0 is x
-            for j in range(dof):
-                dp_hat[i, j] = d_pose[i, j] / rows[i]
-        else:
-            for j in range(dof):
-                dp_hat[i, j] = d_pose[i, j] / w[j] / rows[i]
+        for j in range(dof):
+            dp_hat[i, j] = d_pose[i, j] / w[j] / rows[i]
     return _platform_of(dp_hat, b, lu, basis, state)
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def unit_weights(w) -> bool:
-    """Every twist weight is 1 (a point platform's): dividing by them changes no bit."""
-    unit = True
-    for j in range(len(w)):
-        unit = unit and w[j] == 1.0
-    return unit
 
 
 @njit(cache=True, error_model="numpy", inline="always")
