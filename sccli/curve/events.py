@@ -30,6 +30,7 @@ chord), so every evaluated point lies on ``eta = 0``. Location tolerance: :data:
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
@@ -90,9 +91,10 @@ class Event:
     def theta(self) -> np.ndarray:
         return self.q[1:]
 
-    @property
+    @cached_property
     def point(self) -> sc.PointClass:
-        """The event's classification as an :class:`sccli.core.sc.PointClass`."""
+        """The event's classification as an :class:`sccli.core.sc.PointClass` (built once:
+        merging events reads it many times)."""
         return sc.PointClass(
             self.kind, self.relation, self.near, self.measure, self.chains, self.measures,
             self.direction,
@@ -194,7 +196,7 @@ def minimum_events(curve: Curve, samples: list, tol: float, near_tol: float) -> 
     ``samples`` are three consecutive samples; the minimum is searched over both pieces
     (parameter ``tau`` in ``[-1, 0]`` on the first, ``[0, 1]`` on the second).
     """
-    values = {n: np.array([float(getattr(p.m, n)) for p in samples]) for n in MINIMA + ("p",)}
+    values = {n: [float(getattr(p.m, n)) for p in samples] for n in MINIMA + ("p",)}
     names = [n for n, v in values.items() if len(locate.candidates(v, near_tol))]
     if locate.crosses([p.m.p_det for p in samples]):  # the sign-change test locates it
         names = [n for n in names if n != "p"]
@@ -237,7 +239,7 @@ def polish_type_b(curve: Curve, u: np.ndarray, reach: float = 0.0, iters: int = 
     x = np.array(u, dtype=float)
 
     def nu_u(v):
-        return curve.lin(v).nu() * curve.scale
+        return curve.nu(v) * curve.scale
 
     for _ in range(iters):
         eta, J = curve.residual(x)

@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from functools import cached_property
 
 import numpy as np
 
@@ -48,9 +49,10 @@ SIGNS, MINIMA, NEAR_START, BOUNDS = 1, 2, 4, 8
 ALL_TESTS = SIGNS | MINIMA | NEAR_START | BOUNDS
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class Sample:
-    """One accepted point of the traced curve.
+    """One accepted point of the traced curve; a read-only record (not frozen: a classify
+    builds one per step, and a frozen dataclass's ``__init__`` costs four times as much).
 
     Attributes
     ----------
@@ -115,6 +117,12 @@ class Curve:
         if self.compiled is not None:
             return self.compiled.lin(u)
         return sc.linearize(self.mechanism, self.path, self.to_q(u))
+
+    def nu(self, u: np.ndarray) -> np.ndarray:
+        """``lin(u).nu()``: the null space function at ``u`` (plain, not scaled)."""
+        if self.compiled is not None:
+            return self.compiled.nu(u)
+        return self.lin(u).nu()
 
     def residual(self, u: np.ndarray):
         """``eta`` and ``J_u`` at ``u``, straight from ``Mechanism.linearize`` (the corrector's
@@ -295,12 +303,29 @@ class Piece:
 
     def __init__(self, curve: Curve, a: Sample, b: Sample):
         self.curve, self.a, self.b = curve, a, b
-        chord = b.u - a.u
-        self.length = norm_seq(chord)
-        self.normal = chord / self.length
-        #: the end tangents scaled by the chord length (the Hermite guess's)
-        self.ta, self.tb = a.tangent * self.length, b.tangent * self.length
         self._seen: dict[float, np.ndarray] = {}
+
+    # The geometry is computed when first asked for: of the pieces a trace step makes for its
+    # stop tests most are never evaluated.
+    @cached_property
+    def length(self) -> float:
+        """The chord's length."""
+        return norm_seq(self.b.u - self.a.u)
+
+    @cached_property
+    def normal(self) -> np.ndarray:
+        """The unit chord."""
+        return (self.b.u - self.a.u) / self.length
+
+    @cached_property
+    def ta(self) -> np.ndarray:
+        """The start tangent scaled by the chord length (the Hermite guess's)."""
+        return self.a.tangent * self.length
+
+    @cached_property
+    def tb(self) -> np.ndarray:
+        """The end tangent scaled by the chord length."""
+        return self.b.tangent * self.length
 
     def guess(self, lam: float) -> np.ndarray:
         l2, l3 = lam * lam, lam * lam * lam

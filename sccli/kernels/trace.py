@@ -33,6 +33,8 @@ class CompiledCurve:
 
         self._c = compiled
         self.curve, self.model = curve, m
+        self._arrays = model_arrays(m)
+        self._stepper, self._consts = None, ()  # the constants of the stepper last served
 
     def residual(self, u):
         n = self.model.n
@@ -60,6 +62,11 @@ class CompiledCurve:
         q = np.asarray(u, dtype=float) / self.curve.scale
         return linearization(self.model, self.curve.mechanism, self.curve.path, q)
 
+    def nu(self, u) -> np.ndarray:
+        """``lin(u).nu()`` alone (the same evaluation, without the linearization's record)."""
+        n, q = self.model.n, np.asarray(u, dtype=float) / self.curve.scale
+        return _evaluated(self.model, q)[3 * n : 4 * n + 1]
+
     def quiet(self, stepper, samples: list, left: bool, ends: tuple, budget: int):
         """Quiet steps of ``stepper`` compiled (:func:`sccli.kernels.compiled.trace.run`):
         those on which no event test and no stop of ``classify`` can fire.
@@ -84,16 +91,17 @@ class CompiledCurve:
         _load(rec, 1, samples[-1], n)
         if before > 1:
             _load(rec, 0, samples[-2], n)
-        consts = (
-            stepper.h_max, stepper.h_min, float(stepper.arc_sign), stepper.cos_max,
-            stepper.cos_far, c.length, c.xtol, c.eta_tol, float(MAX_NEWTON), NEAR_B,
-            MAX_ANGLE, FAR_ANGLE,
-        )  # fmt: skip
+        if stepper is not self._stepper:  # a trace calls many times with one stepper
+            self._stepper, self._consts = stepper, (
+                stepper.h_max, stepper.h_min, float(stepper.arc_sign), stepper.cos_max,
+                stepper.cos_far, c.length, c.xtol, c.eta_tol, float(MAX_NEWTON), NEAR_B,
+                MAX_ANGLE, FAR_ANGLE,
+            )  # fmt: skip
         stops = (left, float(s_lo), float(s_hi), float(max_arc), first.u, periods,
                  float(c.scale[0]))  # fmt: skip
         bend = np.array(stepper.bend, dtype=float)
         count, how, reason, h, left, why = loops.run(
-            model_arrays(m), c.scale, consts, rec, before, stepper.h, bend, u0, stops,
+            self._arrays, c.scale, self._consts, rec, before, stepper.h, bend, u0, stops,
             float(near_tol), int(budget),
         )  # fmt: skip
         stepper.h, stepper.bend = h, bend
@@ -121,14 +129,13 @@ def linearization(m: Model, mechanism, path, q) -> sc.Linearization:
     n, w, scale = m.n, m.weights, m.scale
     if q.ndim == 1:  # one point: everything the location loops ask, in one call
         dof = len(m.tangent)
-        buf = np.empty(n * (dof + 6) + 5)  # few arguments: numba's dispatch checks each
-        compiled.evaluate_one(m.chains, m.u, q, m.tangent, w, scale, buf)
+        buf = _evaluated(m, q)
         eta, js, d = buf[:n], buf[n : 2 * n], buf[2 * n : 3 * n]
         nu = buf[3 * n : 4 * n + 1]
-        meas = buf[4 * n + 1 : 6 * n + 5]
         d_pose = buf[6 * n + 5 :].reshape(n, dof)
-        s, nu_m, p, p_det = meas[2 * n :]
-        known = sc.Measures(meas[:n], None, meas[n : 2 * n], s, nu_m, p, p_det)
+        s, nu_m, p, p_det = buf[6 * n + 1 : 6 * n + 5].tolist()  # plain floats, as samples'
+        known = sc.Measures(buf[4 * n + 1 : 5 * n + 1], None, buf[5 * n + 1 : 6 * n + 1], s,
+                            nu_m, p, p_det)  # fmt: skip
         return sc.Linearization(q, eta, js, d, d_pose, m.tangent, True, w, scale, nu, known)
     flat = np.ascontiguousarray(q.reshape(-1, q.shape[-1]))
     count = len(flat)
@@ -141,6 +148,16 @@ def linearization(m: Model, mechanism, path, q) -> sc.Linearization:
         q, eta.reshape(*lead, n), js.reshape(*lead, n), d.reshape(*lead, n),
         d_pose.reshape(*lead, n, -1), tangent, True, w, scale,
     )  # fmt: skip
+
+
+def _evaluated(m: Model, q: np.ndarray) -> np.ndarray:
+    """:func:`sccli.kernels.compiled.evaluate_one`'s buffer at one point ``q (n+1,)``:
+    ``eta, j_s, d, nu, theta, s_chain, (s, nu, p, p_det), D_p phi``."""
+    from sccli.kernels import compiled
+
+    buf = np.empty(m.n * (len(m.tangent) + 6) + 5)  # few arguments: numba's dispatch checks each
+    compiled.evaluate_one(m.chains, m.u, q, m.tangent, m.weights, m.scale, buf)
+    return buf
 
 
 def for_curve(curve) -> CompiledCurve | None:
@@ -160,12 +177,11 @@ def _samples(rec, count: int, n: int, scale: np.ndarray) -> list[Sample]:
     """The :class:`Sample` of record rows ``2 .. count + 1`` (their arrays views of the
     records, their numbers plain floats)."""
     U, T, SIG, ARC, B = (x[2 : 2 + count] for x in rec)
-    Q = U / scale
     theta, s_chain, eta = B[:, 4 * n + 1 : 5 * n + 1], B[:, 5 * n + 1 : 6 * n + 1], B[:, :n]
-    numbers = zip(SIG.tolist(), ARC.tolist(), B[:, 3 * n].tolist(),
-                  B[:, 6 * n + 1 : 6 * n + 5].tolist(), strict=True)  # fmt: skip
+    rows = zip(U, U / scale, T, theta, s_chain, eta, SIG.tolist(), ARC.tolist(),
+               B[:, 3 * n].tolist(), B[:, 6 * n + 1 : 6 * n + 5].tolist(), strict=True)  # fmt: skip
     out = []
-    for r, (sigma, arc, nu0, (s, nu, p, p_det)) in enumerate(numbers):
-        m = sc.Measures(theta[r], None, s_chain[r], s, nu, p, p_det)
-        out.append(Sample(U[r], Q[r], arc, T[r], int(sigma), nu0, m, eta[r]))
+    for u, q, t, th, s_ch, e, sigma, arc, nu0, (s, nu, p, p_det) in rows:
+        m = sc.Measures(th, None, s_ch, s, nu, p, p_det)
+        out.append(Sample(u, q, arc, t, int(sigma), nu0, m, e))
     return out
