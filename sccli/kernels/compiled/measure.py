@@ -8,7 +8,14 @@ import math
 import numpy as np
 from numba import njit
 
-from sccli.kernels.compiled.linalg import determinant_in_place
+from sccli.kernels.compiled.jacobi import (
+    NEVER,
+    sigma_min,
+    sigma_min_2,
+    sigma_min_warm,
+    warm_scratch,
+)
+from sccli.kernels.compiled.linalg import determinant_2, determinant_in_place
 
 
 @njit(cache=True, error_model="numpy")
@@ -16,18 +23,20 @@ def measures_diagonal(d_pose, tangent, j_s, d_theta, w, scale, theta, s_chain, s
     """The scale-free measures of :func:`sccli.core.sc.measures` for diagonal ``J_theta`` at
     ``N`` points, into ``theta, s_chain (N, n)`` and ``s, nu (N,)``."""
     n = d_pose.shape[1]
-    col_a, col_b = np.empty(n), np.empty(n)
+    col_a, col_b, rows = np.empty(n), np.empty(n), np.empty(n)
     for k in range(d_pose.shape[0]):
         s[k], nu[k] = measures_at(
             d_pose[k], tangent[k], j_s[k], d_theta[k], w, scale, theta[k], s_chain[k], col_a,
-            col_b,
+            col_b, rows,
         )  # fmt: skip
 
 
 @njit(cache=True, error_model="numpy")
-def measures_at(d_pose, tangent, j_s, d_theta, w, scale, theta, s_chain, col_a, col_b):
+def measures_at(d_pose, tangent, j_s, d_theta, w, scale, theta, s_chain, col_a, col_b, rows):
     """:func:`measures_diagonal` at one point: ``theta, s_chain (n,)`` in place, returns the
-    ``s`` and ``nu`` measures (``col_a, col_b``: scratch, shape ``(n,)``)."""
+    ``s`` and ``nu`` measures (``col_a, col_b``: scratch, shape ``(n,)``; ``rows (n,)``
+    receives the norms of the weighted rows of ``D_p phi``, which :func:`platform_rows`
+    takes)."""
     n, dof = d_pose.shape
     speed = 0.0
     for j in range(dof):
@@ -39,6 +48,7 @@ def measures_at(d_pose, tangent, j_s, d_theta, w, scale, theta, s_chain, col_a, 
         for j in range(dof):
             row += (d_pose[i, j] / w[j]) ** 2
         row = max(math.sqrt(row), 1e-300)
+        rows[i] = row
         js_hat = j_s[i] / (row * speed)
         jt_hat = d_theta[i] / (row * scale[i])
         theta[i] = abs(jt_hat)
@@ -59,7 +69,7 @@ def measures_one(d_pose, tangent, j_s, d_theta, w, scale, out):
     n = d_pose.shape[0]
     out[2 * n], out[2 * n + 1] = measures_at(
         d_pose, tangent, j_s, d_theta, w, scale, out[:n], out[n : 2 * n], np.empty(n),
-        np.empty(n),
+        np.empty(n), np.empty(n),
     )  # fmt: skip
     out[2 * n + 2], out[2 * n + 3] = platform_one(d_pose, w)
 
@@ -132,9 +142,10 @@ def sigma_min_diagonal(a, b):
                 gap = a[j] * a[j] - d1 - mu
                 if gap <= 0.0:  # at or past the pole: right of the root
                     return np.inf, 1.0
-                term = b[j] * b[j] / gap
+                inv = 1.0 / gap  # one division, not two (hexa: 2.5 -> 2.1 ms a run)
+                term = b[j] * b[j] * inv
                 psi += term
-                slope += term / gap
+                slope += term * inv
         return mu * (1.0 + psi) - z1, 1.0 + psi + mu * slope
 
     psi0 = f_and_slope(0.0)[1] - 1.0
@@ -150,6 +161,8 @@ def sigma_min_diagonal(a, b):
         else:
             lo = mu
         step = mu - f / slope
+        if step == mu:  # a correction below half an ulp: converged (a bisection would
+            break  # crawl back to mu, ~50 steps: 10.5 -> 7.0 iterations a hexa sample)
         nxt = step if lo < step < hi else 0.5 * (lo + hi)
         if abs(nxt - mu) <= 1e-16 * mu or hi - lo <= 1e-16 * hi:
             mu = nxt
@@ -180,75 +193,15 @@ def _sigma_min_2(a1, a2, b1, b2):
 
 
 @njit(cache=True, error_model="numpy")
-def sigma_min(b):
-    """Smallest singular value of the ``(m, k)`` matrix ``b`` (``m >= k``; destroyed), by
-    one-sided Jacobi: columns are rotated until orthogonal, their norms are then the singular
-    values (accurate to about ``eps`` times the largest, as LAPACK's).
-
-    A sweep takes the pairs of columns in a round-robin order (:func:`round_robin`: rounds of
-    disjoint pairs), not row by row: the rotations of one round do not depend on each other,
-    so the processor overlaps their chains of divisions and square roots (6 x 6: 30% faster,
-    as many sweeps, the same accuracy; a parallel ordering converges as the cyclic one)."""
-    m, k = b.shape
-    even = k + k % 2  # an odd k plays against an absent column once a round
-    for _ in range(60):
-        rotated = False
-        for rnd in range(even - 1):
-            for j in range(even // 2):
-                p, r = round_robin(rnd, j, even)
-                if r >= k:
-                    continue
-                alpha, beta, gamma = 0.0, 0.0, 0.0
-                for i in range(m):
-                    alpha += b[i, p] * b[i, p]
-                    beta += b[i, r] * b[i, r]
-                    gamma += b[i, p] * b[i, r]
-                if gamma == 0.0 or abs(gamma) <= 1e-15 * math.sqrt(alpha * beta):
-                    continue
-                rotated = True
-                zeta = (beta - alpha) / (2.0 * gamma)
-                t = (1.0 if zeta >= 0 else -1.0) / (abs(zeta) + math.sqrt(1.0 + zeta * zeta))
-                c = 1.0 / math.sqrt(1.0 + t * t)
-                s = c * t
-                for i in range(m):
-                    x, y = b[i, p], b[i, r]
-                    b[i, p] = c * x - s * y
-                    b[i, r] = s * x + c * y
-        if not rotated:
-            break
-    low = np.inf
-    for p in range(k):
-        total = 0.0
-        for i in range(m):
-            total += b[i, p] * b[i, p]
-        low = min(low, math.sqrt(total))
-    return low
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def round_robin(rnd, j, even):
-    """Pair ``j`` (``0 <= j < even / 2``) of round ``rnd`` (``0 <= rnd < even - 1``) of a
-    round-robin tournament of ``even`` columns (the polygon method): ``(rnd, even - 1)`` and
-    ``rnd +- j`` modulo ``even - 1``; the pairs of a round are disjoint, and every pair of
-    columns meets once in the ``even - 1`` rounds. Returns ``(p, r)``, ``p < r``."""
-    if j == 0:
-        return rnd, even - 1
-    a, c = rnd + j, rnd - j  # modulo even - 1 by one test each (a division costs more)
-    if a >= even - 1:
-        a -= even - 1
-    if c < 0:
-        c += even - 1
-    return min(a, c), max(a, c)
-
-
-@njit(cache=True, error_model="numpy")
 def platform(dp_hat, p, p_det):
     """The platform measures of :func:`sccli.core.platform.platform_measures` at ``N`` points from
     ``dp_hat (N, n, dof)``: ``p`` the smallest singular value, ``p_det`` the determinant when
     square; NaN where an entry is not finite (and ``p_det`` NaN unless ``n = dof``)."""
-    b, lu = platform_scratch(dp_hat.shape[1], dp_hat.shape[2])
+    n, dof = dp_hat.shape[1], dp_hat.shape[2]
+    b, lu = platform_scratch(n, dof)
+    basis, state = warm_scratch(n, n == dof)
     for k in range(dp_hat.shape[0]):
-        p[k], p_det[k] = _platform_of(dp_hat[k], b, lu)
+        p[k], p_det[k] = _platform_of(dp_hat[k], b, lu, basis, state)
 
 
 @njit(cache=True, error_model="numpy")
@@ -258,7 +211,7 @@ def platform_one(d_pose, w):
     :func:`sccli.core.platform.platform_matrix` is formed here)."""
     n, dof = d_pose.shape
     b, lu = platform_scratch(n, dof)
-    return platform_into(d_pose, w, np.empty((n, dof)), b, lu)
+    return platform_into(d_pose, w, np.empty((n, dof)), b, lu)  # cold: the one point alone
 
 
 @njit(cache=True, error_model="numpy")
@@ -283,13 +236,28 @@ def platform_into(d_pose, w, dp_hat, b, lu):
         row = max(math.sqrt(row), 1e-300)
         for j in range(dof):
             dp_hat[i, j] /= row
-    return _platform_of(dp_hat, b, lu)
+    basis, state = warm_scratch(n, False)
+    return _platform_of(dp_hat, b, lu, basis, state)
+
+
+@njit(cache=True, error_model="numpy")
+def platform_rows(d_pose, w, rows, dp_hat, b, lu, basis, state):
+    """:func:`platform_into` with the weighted rows' norms ``rows (n,)`` known (from
+    :func:`measures_at`, the same operations: the same bits), not computed again, and the
+    SVD warm-started from the previous point's (``basis, state``:
+    :func:`~sccli.kernels.compiled.jacobi.warm_scratch`), as :func:`platform`'s."""
+    n, dof = d_pose.shape
+    for i in range(n):
+        for j in range(dof):
+            dp_hat[i, j] = d_pose[i, j] / w[j] / rows[i]
+    return _platform_of(dp_hat, b, lu, basis, state)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _platform_of(a, b, lu):
+def _platform_of(a, b, lu, basis, state):
     """``(p, p_det)`` of one row-normalised ``D_p phi`` ``a (n, dof)`` (see :func:`platform`);
-    ``b, lu``: :func:`platform_scratch` (``a`` is copied into them)."""
+    ``b, lu``: :func:`platform_scratch` (``a`` is copied into them); ``basis, state``: the
+    warm start of a square ``a`` (:func:`~sccli.kernels.compiled.jacobi.sigma_min_warm`)."""
     n, dof = a.shape
     zero = 0.0
     for i in range(n):
@@ -297,15 +265,21 @@ def _platform_of(a, b, lu):
             zero += 0.0 * a[i, j]  # NaN if any entry is not finite
     if zero != 0.0:
         return np.nan, np.nan
-    for i in range(n):
-        for j in range(dof):
-            if n >= dof:
-                b[i, j] = a[i, j]
-            else:
-                b[j, i] = a[i, j]
-    p = sigma_min(b)
-    if n != dof:
-        return p, np.nan
+    if n == 2 and dof == 2:
+        p = sigma_min_2(a[0, 0], a[1, 0], a[0, 1], a[1, 1])
+        return p, determinant_2(a[0, 0], a[0, 1], a[1, 0], a[1, 1])
+    if n != dof or state[0] == NEVER:
+        for i in range(n):
+            for j in range(dof):
+                if n >= dof:
+                    b[i, j] = a[i, j]
+                else:
+                    b[j, i] = a[i, j]
+        p = sigma_min(b)
+        if n != dof:
+            return p, np.nan
+    else:
+        p = sigma_min_warm(a, basis, b, state)
     for i in range(n):
         for j in range(n):
             lu[i, j] = a[i, j]
