@@ -22,16 +22,19 @@ from __future__ import annotations
 
 import numpy as np
 
-#: Significant digits (``%.15g``).
-DIGITS = 15
-#: The fast path's range of ``|x|``; values outside go to Python's ``%``.
-FAST_MIN, FAST_MAX = 1e-280, 1e280
-#: Half-integers closer than this to the scaled value (in units of the last digit) go to
-#: Python's ``%``; the double-double error is below ``1e-15`` of a unit.
-TIE = 1e-9
-#: Dekker's splitting constant ``2**27 + 1``.
-SPLIT = 134217729.0
-LOW, HIGH = 10 ** (DIGITS - 1), 10**DIGITS
+from sccli.core.digits15 import (
+    DIGITS,
+    FAST_MAX,
+    FAST_MIN,
+    HIGH,
+    LOW,
+    POW_HI,
+    POW_LO,
+    POW_MIN,
+    TIE,
+    scaled_by,
+)
+
 #: Attempts at the decimal exponent (``log10``, then steps of one near a power of ten).
 ATTEMPTS = 4
 #: Words (uint64) of one value's slot, and its bytes.
@@ -39,7 +42,6 @@ WORDS = 4
 SLOT = 8 * WORDS
 #: Where the separator goes in the last word (after an exponent of at most 5 bytes).
 SEPARATOR_BYTE = 6
-POW_MIN, POW_MAX = -300, 300
 ASCII_ZEROS = np.uint64(0x3030303030303030)
 EIGHT, BYTE = np.uint64(10**8), np.uint64(8)
 #: Prefix kinds (byte 1 on of the first word): none, ``0.``, ``0.0``, ``0.00``, ``0.000``,
@@ -64,39 +66,10 @@ COMMA = np.uint64(ord(",") << (8 * SEPARATOR_BYTE))
 NEWLINE = np.uint64(ord("\n") << (8 * SEPARATOR_BYTE))
 
 
-def _powers(first: int, last: int) -> tuple[np.ndarray, np.ndarray]:
-    """``10**k`` for ``k = first..last`` as ``hi + lo``: ``hi`` the nearest double, ``lo``
-    the nearest double to the rest (exact integers, correctly rounded divisions)."""
-    hi, lo = [], []
-    for k in range(first, last + 1):
-        num, den = (10**k, 1) if k >= 0 else (1, 10**-k)
-        h = num / den
-        p, q = h.as_integer_ratio()
-        hi.append(h)
-        lo.append((num * q - p * den) / (den * q))  # (num / den - p / q), rounded once
-    return np.array(hi), np.array(lo)
-
-
-#: ``10**k`` as double-doubles, ``k = POW_MIN..POW_MAX``: every scale a fast-path value
-#: needs (``k = 14 - X``, ``|X| <= 284``), with room to spare.
-POW_HI, POW_LO = _powers(POW_MIN, POW_MAX)
-
-
 def scaled(a: np.ndarray, k: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """``a * 10**k`` as ``(h, l)`` arrays, ``h + l`` within ``4 * 2**-106`` of it: Dekker's
-    exact product of ``a`` and ``POW_HI[k]``, plus ``a * POW_LO[k]`` (shapes of ``a``)."""
-    b = POW_HI[k - POW_MIN]
-    p = a * b
-    t = SPLIT * a
-    ah = t - (t - a)
-    al = a - ah
-    t = SPLIT * b
-    bh = t - (t - b)
-    bl = b - bh
-    e = ((ah * bh - p) + ah * bl + al * bh) + al * bl
-    s = e + a * POW_LO[k - POW_MIN]
-    h = p + s
-    return h, s - (h - p)
+    """``a * 10**k`` as ``(h, l)`` arrays (:func:`sccli.core.digits15.scaled_by`; shapes of
+    ``a``)."""
+    return scaled_by(a, POW_HI[k - POW_MIN], POW_LO[k - POW_MIN])
 
 
 def digits(a: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

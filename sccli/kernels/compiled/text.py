@@ -18,23 +18,25 @@ exponent digits), trailing zeros and a trailing point removed; ``nan``, ``inf``,
 from __future__ import annotations
 
 import math
-from fractions import Fraction
 
 import numpy as np
 from numba import njit, uint8, uint64
 
-#: Significant digits (``%.15g``).
-DIGITS = 15
-#: The fast path's range of ``|x|``; values outside go to Python's ``%``.
-FAST_MIN, FAST_MAX = 1e-280, 1e280
-#: Half-integers closer than this to the scaled value (in units of the last digit) go to
-#: Python's ``%``; the double-double error is below ``1e-15`` of a unit.
-TIE = 1e-9
+from sccli.core.digits15 import (
+    DIGITS,
+    FAST_MAX,
+    FAST_MIN,
+    HIGH,
+    LOW,
+    POW_HI,
+    POW_LO,
+    POW_MIN,
+    TIE,
+    scaled_by,
+)
+
 #: Most bytes one value and its separator take (``-1.23456789012345e-300,``).
 WIDTH = 23
-#: Dekker's splitting constant ``2**27 + 1``.
-SPLIT = 134217729.0
-LOW, HIGH = 10 ** (DIGITS - 1), 10**DIGITS
 COMMA, NEWLINE, ZERO, POINT, MINUS, PLUS, E = (ord(c) for c in ",\n0.-+e")
 LETTER_N, LETTER_A, LETTER_I, LETTER_F = (ord(c) for c in "naif")
 #: Unsigned powers of ten for the digit split (unsigned division by a constant is a
@@ -46,41 +48,13 @@ PAIRS = np.frombuffer("".join(f"{i:02d}" for i in range(100)).encode(), dtype=np
 PAIR_ZEROS = np.array([len(f"{i:02d}") - len(f"{i:02d}".rstrip("0")) for i in range(100)])
 
 
-def _powers(first: int, last: int) -> tuple[np.ndarray, np.ndarray]:
-    """``10**k`` for ``k = first..last`` as ``hi + lo``: ``hi`` the nearest double, ``lo``
-    the nearest double to the rest (exact rationals, correctly rounded divisions)."""
-    hi, lo = [], []
-    for k in range(first, last + 1):
-        exact = Fraction(10) ** k
-        h = exact.numerator / exact.denominator
-        hi.append(h)
-        rest = exact - Fraction(h)
-        lo.append(rest.numerator / rest.denominator)
-    return np.array(hi), np.array(lo)
-
-
-#: ``10**k`` as double-doubles, ``k = K0..-K0``: every scale a fast-path value needs
-#: (``k = 14 - X``, ``|X| <= 284``), with room to spare; ``SPLIT * 10**300`` is finite.
-K0 = -300
-POW_HI, POW_LO = _powers(K0, -K0)
+_scaled_by = njit(cache=True, inline="always")(scaled_by)
 
 
 @njit(cache=True, inline="always")
 def _scaled(a, k):
-    """``a * 10**k`` as ``(h, l)``, ``h + l`` within ``4 * 2**-106`` of it: Dekker's exact
-    product of ``a`` and ``POW_HI[k]``, plus ``a * POW_LO[k]``."""
-    b = POW_HI[k - K0]
-    p = a * b
-    t = SPLIT * a
-    ah = t - (t - a)
-    al = a - ah
-    t = SPLIT * b
-    bh = t - (t - b)
-    bl = b - bh
-    e = ((ah * bh - p) + ah * bl + al * bh) + al * bl
-    s = e + a * POW_LO[k - K0]
-    h = p + s
-    return h, s - (h - p)
+    """``a * 10**k`` as ``(h, l)`` (:func:`sccli.core.digits15.scaled_by`)."""
+    return _scaled_by(a, POW_HI[k - POW_MIN], POW_LO[k - POW_MIN])
 
 
 @njit(cache=True, inline="always")
