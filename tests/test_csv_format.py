@@ -1,9 +1,8 @@
-"""The compiled ``%.15g`` formatter of ``trajectory.csv`` (sccli/kernels/compiled/text.py)
-gives, for every value, the bytes of Python's own ``"%.15g" % x``: on random bit patterns
-(every exponent, subnormals, signs, NaN payloads), moderate values, integers near 1e15 and
-1e16, exact ties, the neighbours of every power of ten and rounding boundary, the special
-values, and the trajectory of a built-in run; and the CSV writer uses it only where it pays
-(a one-shot short run never loads numba)."""
+"""The compiled ``%.15g`` formatter of ``trajectory.csv`` (sccli/kernels/compiled/text.py):
+its fast path leaves to Python's ``%`` only values near a tie, it writes the trajectory of a
+built-in run as the old writer did, in a worker thread whose failures are raised and leave no
+file, and the CSV writer uses it only where it pays (a one-shot short run never loads numba).
+That it gives Python's bytes for every value is test_csv_text.py (both writers)."""
 
 from __future__ import annotations
 
@@ -62,56 +61,6 @@ def distance_to_tie(x: float) -> Fraction:
     return abs(y - int(y) - Fraction(1, 2))
 
 
-def assert_same(values, columns: int = 8) -> None:
-    flat = np.ascontiguousarray(values, dtype=float).ravel()
-    flat = flat[: len(flat) - len(flat) % columns].reshape(-1, columns)
-    got, want = compiled_rows(flat), python_rows(flat)
-    if got != want:  # name the first value that differs, not a megabyte of bytes
-        for x in flat.ravel():
-            one = compiled_rows(np.array([[x]]))
-            assert one == python_rows(np.array([[x]])), (float(x).hex(), one)
-    assert got == want
-
-
-def test_random_bit_patterns():
-    bits = RNG.integers(0, 2**64, size=2_000_000, dtype=np.uint64, endpoint=False)
-    assert_same(bits.view(np.float64))
-
-
-def test_random_moderate_values():
-    mantissa = RNG.standard_normal(2_000_000)
-    values = mantissa * 10.0 ** RNG.uniform(-8, 18, mantissa.size)
-    assert_same(values)
-    left = left_to_python(values)  # ties: above 1e10 a double holds few binary places
-    assert len(left) < 0.01 * len(values)
-    assert all(distance_to_tie(x) < formatter().TIE for x in left)
-
-
-def test_short_decimals_and_trajectory_like_columns():
-    steps = np.arange(1_000_000) * 1e-3  # the t column of a 1 kHz run
-    values = np.concatenate([steps, -steps, steps / 7, np.round(steps, 2)])
-    assert_same(values)
-    assert len(left_to_python(values)) == 0
-
-
-def test_integers_near_1e15_and_1e16():
-    around = np.arange(-200_000, 200_000, dtype=np.int64)
-    values = np.concatenate([10**15 + around, 10**16 + 2 * around, 2**53 + 2 * around,
-                             10**14 + around, 999_999_999_999_000 + around])  # fmt: skip
-    assert_same(values.astype(float))
-
-
-def test_exact_ties_round_half_even_through_python():
-    # a 16th significant digit of exactly 5: integers below 2**53, halves, powers of two
-    sixteen = RNG.integers(10**14, 9 * 10**14, 200_000) * 10 + 5
-    halves = RNG.integers(10**14, 10**15, 200_000) + 0.5
-    twos = [2.0**-k for k in range(1, 1075)] + [1234567890123455.0, 2.384185791015625e-07]
-    ties = np.concatenate([sixteen.astype(float), halves, twos])
-    assert_same(ties)
-    exact = np.concatenate([sixteen.astype(float), halves])
-    assert len(left_to_python(exact)) == len(exact)  # every exact tie is Python's to round
-
-
 def near_ties(binary_exponent: int, fractions) -> list[float]:
     """Doubles ``m * 2**E`` (``2**52 <= m < 2**53``) whose scaled value is exactly
     ``n + 1/2 + d / 2**D``, ``d = +-round(f * 2**D)`` for each ``f`` of ``fractions``:
@@ -137,49 +86,25 @@ def near_ties(binary_exponent: int, fractions) -> list[float]:
     return out
 
 
-def test_values_a_hair_from_a_tie():
-    # from 2**-52 to 1e-2 of the last digit away from a tie, on both sides, at |x| from
-    # 1e-9 to 1e3: the fast path's rounding decision where it is closest to being wrong
-    fractions = np.geomspace(2.0**-52, 1e-2, 120)
-    values = np.array([x for e in range(-85, -40) for x in near_ties(e, fractions)])
-    assert len(values) > 5000
-    assert_same(np.concatenate([values, -values]), columns=1)
-    assert len(left_to_python(values)) < 0.5 * len(values)  # most are the fast path's
-
-
-def test_neighbours_of_powers_of_ten_and_rounding_boundaries():
-    centres = []
-    for k in range(-5, 17):
-        centres += [10.0**k, float(f"1e{k}"), float(f"9.999999999999995e{k}"),
-                    float(f"9.99999999999999e{k}"), float(f"1.000000000000005e{k}")]  # fmt: skip
-    values = []
-    for c in centres:
-        below = above = c
-        for _ in range(64):
-            below, above = np.nextafter(below, -np.inf), np.nextafter(above, np.inf)
-            values += [below, above]
-        values.append(c)
-    values = np.array(values)
-    assert_same(np.concatenate([values, -values]), columns=1)
-
-
-def test_every_decimal_exponent_and_the_edges_of_the_fast_range():
-    powers = np.array([float(f"1e{k}") for k in range(-330, 308)])
-    spread = RNG.uniform(1, 1.7, powers.size)
-    values = np.concatenate([1.5 * powers, 1.25 * powers, spread * powers])
-    text = formatter()
-    edges = [text.FAST_MIN, text.FAST_MAX, 5e-324, 2.2250738585072014e-308, 1.7976931348623157e308]
-    with np.errstate(over="ignore"):  # the largest double's neighbour above is inf
-        near = [np.nextafter(e, d) for e in edges for d in (-np.inf, np.inf)]
-    assert_same(np.concatenate([values, edges, near]), columns=1)
-
-
-def test_special_values():
-    nan_payload = np.array([0x7FF8000000000001, 0xFFF8000000000000], dtype=np.uint64)
-    special = np.array([0.0, -0.0, np.nan, -np.nan, np.inf, -np.inf, 1.0, -1.0, 0.5, 100.0])
-    values = np.concatenate([special, nan_payload.view(np.float64)])
-    assert_same(values, columns=1)
-    assert_same(values.reshape(3, 4), columns=4)
+def test_the_fast_path_leaves_to_python_only_values_near_a_tie():
+    """Which values the compiled writer leaves to Python's ``%`` (that its bytes are
+    Python's for every value: test_csv_text.py)."""
+    mantissa = RNG.standard_normal(1_000_000)
+    moderate = mantissa * 10.0 ** RNG.uniform(-8, 18, mantissa.size)
+    left = left_to_python(moderate)  # ties: above 1e10 a double holds few binary places
+    assert len(left) < 0.01 * len(moderate)
+    assert all(distance_to_tie(x) < formatter().TIE for x in left)
+    steps = np.arange(1_000_000) * 1e-3  # the t column of a 1 kHz run
+    assert len(left_to_python(np.concatenate([steps, -steps, steps / 7]))) == 0
+    # a 16th significant digit of exactly 5: every exact tie is Python's to round
+    sixteen = RNG.integers(10**14, 9 * 10**14, 200_000) * 10 + 5
+    exact = np.concatenate([sixteen.astype(float), RNG.integers(10**14, 10**15, 200_000) + 0.5])
+    assert len(left_to_python(exact)) == len(exact)
+    # a hair from a tie (2**-52 to 1e-2 of the last digit): most are the fast path's
+    near = np.array(
+        [x for e in range(-85, -40) for x in near_ties(e, np.geomspace(2.0**-52, 1e-2, 120))]
+    )
+    assert len(left_to_python(near)) < 0.5 * len(near)
 
 
 def test_blocks_longer_than_one_buffer_and_empty_blocks():

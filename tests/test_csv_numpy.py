@@ -1,8 +1,7 @@
-"""The numpy ``%.15g`` formatter of ``trajectory.csv`` (sccli/report/fifteen.py) gives, for
-every value, the bytes of Python's own ``"%.15g" % x``: on random bit patterns, moderate
-values, integers near 1e15 and 1e16, exact ties and values a hair from one, the neighbours
-of powers of ten, every decimal exponent, the special values and the trajectory of a
-built-in run; its digit and bit helpers agree with Python's integers."""
+"""The numpy ``%.15g`` formatter of ``trajectory.csv`` (sccli/report/fifteen.py): blocks
+longer than one and empty, its digit and bit helpers against Python's integers, and the
+trajectory of a built-in run as Python's ``%`` writes it. That it gives Python's bytes for
+every value is test_csv_text.py (both writers)."""
 
 from __future__ import annotations
 
@@ -10,87 +9,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from test_csv_format import near_ties, python_rows
+from test_csv_format import python_rows
 
 from sccli.report import fifteen
 
 RNG = np.random.default_rng(20261217)
-
-
-def assert_same(values, columns: int = 8) -> None:
-    flat = np.ascontiguousarray(values, dtype=float).ravel()
-    flat = flat[: len(flat) - len(flat) % columns].reshape(-1, columns)
-    got, want = fifteen.csv_rows(flat), python_rows(flat)
-    if got != want:  # name the first value that differs, not a megabyte of bytes
-        for x in flat.ravel():
-            one = fifteen.csv_rows(np.array([[x]]))
-            assert one == python_rows(np.array([[x]])), (float(x).hex(), one)
-    assert got == want
-
-
-def test_random_bit_patterns():
-    bits = RNG.integers(0, 2**64, size=1_000_000, dtype=np.uint64, endpoint=False)
-    assert_same(bits.view(np.float64))
-
-
-def test_random_moderate_values():
-    mantissa = RNG.standard_normal(1_000_000)
-    assert_same(mantissa * 10.0 ** RNG.uniform(-8, 18, mantissa.size))
-
-
-def test_short_decimals_and_trajectory_like_columns():
-    steps = np.arange(500_000) * 1e-3  # the t column of a 1 kHz run
-    assert_same(np.concatenate([steps, -steps, steps / 7, np.round(steps, 2), steps * 0 + 1]))
-
-
-def test_integers_near_1e15_and_1e16():
-    around = np.arange(-100_000, 100_000, dtype=np.int64)
-    values = np.concatenate([10**15 + around, 10**16 + 2 * around, 2**53 + 2 * around,
-                             10**14 + around, 999_999_999_999_000 + around])  # fmt: skip
-    assert_same(values.astype(float))
-
-
-def test_exact_ties_and_values_a_hair_from_one():
-    sixteen = RNG.integers(10**14, 9 * 10**14, 100_000) * 10 + 5  # a 16th digit of 5
-    halves = RNG.integers(10**14, 10**15, 100_000) + 0.5
-    twos = [2.0**-k for k in range(1, 1075)] + [1234567890123455.0, 2.384185791015625e-07]
-    assert_same(np.concatenate([sixteen.astype(float), halves, twos]), columns=1)
-    fractions = np.geomspace(2.0**-52, 1e-2, 60)
-    near = np.array([x for e in range(-85, -40) for x in near_ties(e, fractions)])
-    assert len(near) > 2000
-    assert_same(np.concatenate([near, -near]), columns=1)
-
-
-def test_neighbours_of_powers_of_ten_and_rounding_boundaries():
-    values = []
-    for k in range(-6, 18):
-        for c in (10.0**k, float(f"9.999999999999995e{k}"), float(f"1.000000000000005e{k}")):
-            below = above = c
-            for _ in range(40):
-                below, above = np.nextafter(below, -np.inf), np.nextafter(above, np.inf)
-                values += [below, above]
-            values.append(c)
-    values = np.array(values)
-    assert_same(np.concatenate([values, -values]), columns=3)
-
-
-def test_every_decimal_exponent_and_the_edges_of_the_fast_range():
-    powers = np.array([float(f"1e{k}") for k in range(-330, 308)])
-    spread = RNG.uniform(1, 9.9, powers.size)
-    values = np.concatenate([1.5 * powers, 1.25 * powers, spread * powers])
-    edges = [fifteen.FAST_MIN, fifteen.FAST_MAX, 5e-324, 2.2250738585072014e-308,
-             1.7976931348623157e308]  # fmt: skip
-    with np.errstate(over="ignore"):  # the largest double's neighbour above is inf
-        near = [np.nextafter(e, d) for e in edges for d in (-np.inf, np.inf)]
-    assert_same(np.concatenate([values, edges, near, -values]), columns=1)
-
-
-def test_special_values_in_every_column_position():
-    payloads = np.array([0x7FF8000000000001, 0xFFF8000000000000], dtype=np.uint64)
-    special = np.array([0.0, -0.0, np.nan, -np.nan, np.inf, -np.inf, 1.0, -1.0, 0.5, 100.0])
-    values = np.concatenate([special, payloads.view(np.float64)])
-    for columns in (1, 3, 4, 12):
-        assert_same(np.resize(values, 12 * columns), columns=columns)
 
 
 def test_blocks_longer_than_one_and_empty_blocks():
