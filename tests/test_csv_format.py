@@ -1,8 +1,8 @@
 """The compiled ``%.15g`` formatter of ``trajectory.csv`` (sccli/kernels/compiled/text.py):
-its fast path leaves to Python's ``%`` only values near a tie, it writes the trajectory of a
-built-in run as the old writer did, in a worker thread whose failures are raised and leave no
-file, and the CSV writer uses it only where it pays (a one-shot short run never loads numba).
-That it gives Python's bytes for every value is test_csv_text.py (both writers)."""
+its fast path leaves to Python's ``%`` only values near a tie, its worker thread's failures
+are raised and leave no file, and the CSV writer uses it only where it pays (a one-shot short
+run never loads numba). That it gives Python's bytes for every value and a built-in run's
+trajectory is test_csv_text.py (both writers)."""
 
 from __future__ import annotations
 
@@ -11,7 +11,6 @@ import subprocess
 import sys
 from fractions import Fraction
 from importlib.util import find_spec
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -112,29 +111,6 @@ def test_blocks_longer_than_one_buffer_and_empty_blocks():
     data[::997, 2] = 1234567890123455.0  # Python's values spliced into several blocks
     assert compiled_rows(data) == python_rows(data)
     assert compiled_rows(np.empty((0, 5))) == b""
-
-
-def test_trajectory_of_a_built_in_run_is_the_old_writers_bytes(tmp_path, monkeypatch):
-    from sccli.motion.samples import Collect
-    from sccli.report.trajectory import CsvTrajectory, csv_columns
-    from sccli.spec import load_scenario
-
-    sc_ = load_scenario("five_bar_paper")
-    keep = Collect()
-    from sccli.motion.track import track_stream
-
-    track_stream(sc_.mechanism, sc_.path, sc_.q0, sc_.track_settings, keep)
-    samples = keep.samples()
-    monkeypatch.setenv("SCCLI_KERNELS", "numba")  # the compiled formatter, however short
-    writer = CsvTrajectory(tmp_path, sc_.mechanism.n)
-    writer.write(samples)
-    writer.finish().close()
-    data = np.column_stack([samples.t, samples.q, samples.qdot, samples.eta, samples.nu,
-                            samples.b])  # fmt: skip
-    header = (",".join(csv_columns(sc_.mechanism.n)) + "\n").encode()
-    assert writer.background is not None
-    assert Path(writer.file.tmp).read_bytes() == header + python_rows(data)
-    writer.discard()
 
 
 def test_a_one_shot_short_run_does_not_load_numba(tmp_path):

@@ -1,11 +1,9 @@
 """The numpy ``%.15g`` formatter of ``trajectory.csv`` (sccli/report/fifteen.py): blocks
-longer than one and empty, its digit and bit helpers against Python's integers, and the
-trajectory of a built-in run as Python's ``%`` writes it. That it gives Python's bytes for
-every value is test_csv_text.py (both writers)."""
+longer than one and empty, and its digit and bit helpers against Python's integers. That it
+gives Python's bytes for every value and a built-in run's trajectory is test_csv_text.py
+(both writers)."""
 
 from __future__ import annotations
-
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -33,25 +31,3 @@ def test_eight_digits_and_their_trailing_zeros_agree_with_python_integers():
     text = [f"{k:08d}" for k in n.tolist()]
     zeros = fifteen._top_zero_bytes(fifteen.ascii8(n.astype(np.uint64)))
     assert zeros.tolist() == [len(t) - len(t.rstrip("0")) for t in text]
-
-
-def test_the_writer_of_a_built_in_run_gives_pythons_bytes(tmp_path, monkeypatch):
-    from sccli.motion.samples import Collect
-    from sccli.motion.track import track_stream
-    from sccli.report.trajectory import CsvTrajectory, csv_columns
-    from sccli.spec import load_scenario
-
-    sc_ = load_scenario("five_bar_paper")
-    keep = Collect()
-    track_stream(sc_.mechanism, sc_.path, sc_.q0, sc_.track_settings, keep)
-    samples = keep.samples()
-    monkeypatch.setenv("SCCLI_KERNELS", "numpy")  # never the compiled formatter
-    writer = CsvTrajectory(tmp_path, sc_.mechanism.n)
-    writer.write(samples)
-    writer.finish().close()
-    data = np.column_stack([samples.t, samples.q, samples.qdot, samples.eta, samples.nu,
-                            samples.b])  # fmt: skip
-    header = (",".join(csv_columns(sc_.mechanism.n)) + "\n").encode()
-    assert writer.background is None
-    assert Path(writer.file.tmp).read_bytes() == header + python_rows(data)
-    writer.discard()

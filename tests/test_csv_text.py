@@ -3,12 +3,14 @@ compiled one (sccli/kernels/compiled/text.py), give for every value the bytes of
 ``"%.15g" % x``: on random bit patterns (every exponent, subnormals, signs, NaN payloads),
 moderate values, short decimals, integers near 1e15 and 1e16, exact ties and values a hair
 from one, the neighbours of powers of ten and rounding boundaries, every decimal exponent and
-the edges of the fast range, and the special values in every column position. (What only
-one writer has is tested beside it: test_csv_format.py, test_csv_numpy.py.)"""
+the edges of the fast range, the special values in every column position, and the
+trajectory of a built-in run. (What only one writer has is tested beside it:
+test_csv_format.py, test_csv_numpy.py.)"""
 
 from __future__ import annotations
 
 from importlib.util import find_spec
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -107,3 +109,28 @@ def test_special_values_in_every_column_position(same):
     values = np.concatenate([special, payloads.view(np.float64)])
     for columns in (1, 3, 4, 12):
         same(np.resize(values, 12 * columns), columns=columns)
+
+
+@pytest.mark.parametrize("mode", ["numpy", pytest.param("numba", marks=NO_NUMBA)])
+def test_the_trajectory_of_a_built_in_run_is_pythons_bytes(tmp_path, monkeypatch, mode):
+    """The CSV writer as a run uses it: numpy's formatter in the run's thread, or (``numba``,
+    however short the run) the compiled one in a worker thread."""
+    from sccli.motion.samples import Collect
+    from sccli.motion.track import track_stream
+    from sccli.report.trajectory import CsvTrajectory, csv_columns
+    from sccli.spec import load_scenario
+
+    sc_ = load_scenario("five_bar_paper")
+    keep = Collect()
+    track_stream(sc_.mechanism, sc_.path, sc_.q0, sc_.track_settings, keep)
+    samples = keep.samples()
+    monkeypatch.setenv("SCCLI_KERNELS", mode)
+    writer = CsvTrajectory(tmp_path, sc_.mechanism.n)
+    writer.write(samples)
+    writer.finish().close()
+    data = np.column_stack([samples.t, samples.q, samples.qdot, samples.eta, samples.nu,
+                            samples.b])  # fmt: skip
+    header = (",".join(csv_columns(sc_.mechanism.n)) + "\n").encode()
+    assert (writer.background is not None) == (mode == "numba")
+    assert Path(writer.file.tmp).read_bytes() == header + python_rows(data)
+    writer.discard()
