@@ -56,8 +56,7 @@ RELATION = {"regular": None, "S1": "A", "S2": "A", "S3": "B", "S4": "B", PLATFOR
 class Linearization:
     """Everything first-order about the mechanism at augmented points ``q``.
 
-    A read-only record (not frozen: a classify builds many, and a frozen dataclass's
-    ``__init__`` costs four times as much).
+    A read-only record (not frozen: a frozen dataclass's ``__init__`` costs four times as much).
 
     Attributes
     ----------
@@ -188,8 +187,7 @@ def null_space_diagonal(j_s: np.ndarray, d: np.ndarray) -> np.ndarray:
 
 @dataclass(slots=True)
 class Measures:
-    """Scale-free singularity measures at one or many points (see module docstring); a
-    read-only record (not frozen, as :class:`Linearization`).
+    """Scale-free singularity measures at one or many points (read-only; see the module doc).
 
     Attributes
     ----------
@@ -331,7 +329,8 @@ def classify_point(lin: Linearization, tol: float = TOL, near_tol: float = NEAR_
     """
     m = measures(lin)
     theta = np.asarray(m.theta, dtype=float).tolist()  # one point: plain floats are cheaper
-    values = {"theta_min": _least(theta), "s": float(m.s), "nu": float(m.nu)}
+    least = math.nan if any(x != x for x in theta) else min(theta)  # NaN wins, as np.min
+    values = {"theta_min": least, "s": float(m.s), "nu": float(m.nu)}
     for threshold, near in ((tol, False), (near_tol, True)):
         kind, measure = _kind_at(theta, values["s"], values["nu"], threshold)
         if kind != "regular":
@@ -379,14 +378,8 @@ def near_type_b(lin: Linearization, tol: float = TOL, near_tol: float = NEAR_TOL
     return PointClass(kind, RELATION[kind], True, float(m.nu), _chains(m, near_tol), values)
 
 
-def _least(values: list) -> float:
-    """``min(values)``, NaN if any is NaN (as ``np.min``)."""
-    return math.nan if any(v != v for v in values) else min(values)
-
-
 def _kind_at(theta: list, s: float, nu: float, threshold: float) -> tuple[str, float]:
-    """The kind and deciding measure of one point's measures at ``threshold`` (``theta``
-    the theta-measures as floats; NaN is never below a threshold)."""
+    """Kind and deciding measure at ``threshold`` (floats; NaN is never below it)."""
     small = sorted(x for x in theta if x < threshold)
     if len(small) >= 2:
         return "S4", small[1]
