@@ -23,8 +23,9 @@ from contextlib import contextmanager
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-# One OpenBLAS thread, as an `scp` process runs (sccli.cli.main; set before numpy loads)
-os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+from sccli.cli import process_defaults  # noqa: E402
+
+process_defaults()  # one OpenBLAS thread, as a `scp` process runs (before numpy loads)
 
 from timing import median_time  # noqa: E402
 

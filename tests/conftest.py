@@ -5,17 +5,20 @@ time; ``HYPOTHESIS_PROFILE=explore pytest`` draws fresh examples (and reports an
 as a reproducible failing example to add as a plain test).
 """
 
+# ruff: noqa: E402 (process_defaults runs before numpy is first imported)
 from __future__ import annotations
 
 import os
 
-# One OpenBLAS thread, as `scp` runs (sccli.cli.main): with its worker threads, OpenBLAS's
-# small solves can round differently when the cores are busy (the last bits of a classify
-# moved with another process running), and the tests compare compiled and numpy paths bit
-# for bit. Set before numpy is first imported (the pool is made as numpy loads).
-os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+from sccli.cli import process_defaults
 
-import numpy as np  # noqa: E402
+# One OpenBLAS thread, as a `scp` process runs: with its worker threads, OpenBLAS's small
+# solves can round differently when the cores are busy (the last bits of a classify moved
+# with another process running), and the tests compare compiled and numpy paths bit for bit.
+# Set before numpy is first imported (the pool is made as numpy loads).
+process_defaults()
+
+import numpy as np
 import pytest
 from hypothesis import settings
 

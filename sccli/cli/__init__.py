@@ -81,9 +81,15 @@ def _root(
 ENVIRONMENT = {"OPENBLAS_NUM_THREADS": "1"}
 
 
-def main() -> None:
+def process_defaults() -> None:
+    """Set :data:`ENVIRONMENT` where the user has not; before numpy is first imported (the
+    tests and benchmarks call it too, so that they run as a ``scp`` process does)."""
     for name, value in ENVIRONMENT.items():
         os.environ.setdefault(name, value)
+
+
+def main() -> None:
+    process_defaults()
     # No cycle scans while the command's modules load (a few hundred thousand objects, none
     # garbage): the command's loader (sccli.cli.lazy.load) freezes them and turns them back on
     gc.disable()
