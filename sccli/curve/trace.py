@@ -308,14 +308,19 @@ class Piece:
     # The geometry is computed when first asked for: of the pieces a trace step makes for its
     # stop tests most are never evaluated.
     @cached_property
+    def chord(self) -> np.ndarray:
+        """``b.u - a.u``."""
+        return self.b.u - self.a.u
+
+    @cached_property
     def length(self) -> float:
         """The chord's length."""
-        return norm_seq(self.b.u - self.a.u)
+        return norm_seq(self.chord)
 
     @cached_property
     def normal(self) -> np.ndarray:
         """The unit chord."""
-        return (self.b.u - self.a.u) / self.length
+        return self.chord / self.length
 
     @cached_property
     def ta(self) -> np.ndarray:
